@@ -1,5 +1,5 @@
 // End-to-end benchmark: fixed scenarios, run in-process, one table row each (docs/performance.md).
-//   mpsdem_bench [--list] [scenario ...] [--steps N]
+//   mpsdem_bench [--list] [scenario ...] [--steps N] [--set key=value ...]
 #include <fmt/format.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -39,9 +39,10 @@ double peak_rss_mb() {
 }
 
 template <int D>
-void run(const std::string& name, const Scenario& sc, int steps) {
+void run(const std::string& name, const Scenario& sc, int steps, const std::vector<std::string>& extra) {
   toml::table root = parse_case_file(std::string(MPSDEM_BENCH_DIR) + "/cases/" + sc.file);
   apply_overrides(root, sc.overrides);
+  apply_overrides(root, extra);
   Simulation<D> sim(build_scene(read_case<D>(root)));
   const std::size_t particles = sim.particles().size();
   const std::size_t fluid = sim.particles().fluid_count();
@@ -68,7 +69,7 @@ void run(const std::string& name, const Scenario& sc, int steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> names;
+  std::vector<std::string> names, sets;
   int steps = 0;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--list")) {
@@ -77,6 +78,10 @@ int main(int argc, char** argv) {
     }
     if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) {
       steps = std::atoi(argv[++a]);
+      continue;
+    }
+    if (!std::strcmp(argv[a], "--set") && a + 1 < argc) {
+      sets.push_back(argv[++a]);
       continue;
     }
     names.push_back(argv[a]);
@@ -95,7 +100,7 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "unknown scenario '{}' (--list shows them)\n", n);
       return 2;
     }
-    run<2>(n, it->second, steps > 0 ? steps : it->second.steps);
+    run<2>(n, it->second, steps > 0 ? steps : it->second.steps, sets);
   }
   return 0;
 }

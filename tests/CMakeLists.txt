@@ -23,3 +23,16 @@ endif()
 # no run folder.
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_bad_input.sh $<TARGET_FILE:mpsdem>)
 set_tests_properties(cli.bad_input PROPERTIES LABELS "cli")
+
+# Validation tests that miss their targets today (kept with the targets' tolerances): label
+# "heavy" (one label: gtest_discover_tests cannot pass a list), out of the default suite;
+# scripts/validate runs them.
+file(GLOB VALIDATION_SOURCES CONFIGURE_DEPENDS validation/*.cpp)
+if(VALIDATION_SOURCES)
+  add_executable(validation_tests ${VALIDATION_SOURCES})
+  target_link_libraries(validation_tests PRIVATE mpsdem_lib GTest::gtest_main mpsdem_warnings)
+  target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(validation_tests PRIVATE MPSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(validation_tests PROPERTIES LABELS "heavy" ENVIRONMENT "OMP_NUM_THREADS=1"
+    DISCOVERY_TIMEOUT 60)
+endif()

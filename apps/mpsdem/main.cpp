@@ -45,6 +45,18 @@ void print_summary(const Scene<D>& scene) {
                static_cast<long>(std::ceil(c.time.end / c.time.dt - 1e-9)));
   }
   fmt::print("output      frames every {} s, {} probes\n", c.output.interval, c.probes.size());
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const auto& body = scene.bodies[b];
+    fmt::print("body        '{}': mass {:.6g} kg{}, {} particles, {} DEM particles, centre of mass ({:.6g})\n",
+               body.name, body.mass, D == 2 ? " per metre" : "", body.end - body.begin, scene.dem_particles(b),
+               fmt::join(body.state.position, ", "));
+    if (scene.initial_shift[b].norm() > 0.0) {
+      fmt::print("            moved out of contact overlap by ({:.4g}) m\n", fmt::join(scene.initial_shift[b], ", "));
+    }
+  }
+  if (!scene.bodies.empty() && !scene.dem.empty()) {
+    fmt::print("DEM         dt = {} s, radius {} l0, {} wall panels\n", c.dem.dt, c.dem.radius, scene.dem.panels().size());
+  }
 }
 
 template <int D>

@@ -8,13 +8,14 @@
 
 namespace mpsdem::testing {
 
-inline std::string case_path(const std::string& name) {
-  return std::string(MPSDEM_SOURCE_DIR) + "/cases/" + name + "/case.toml";
+inline std::string case_path(const std::string& name, const std::string& file = "case.toml") {
+  return std::string(MPSDEM_SOURCE_DIR) + "/cases/" + name + "/" + file;
 }
 
 template <int D>
-Simulation<D> load_simulation(const std::string& name, const std::vector<std::string>& overrides = {}) {
-  toml::table root = parse_case_file(case_path(name));
+Simulation<D> load_simulation(const std::string& name, const std::vector<std::string>& overrides = {},
+                              const std::string& file = "case.toml") {
+  toml::table root = parse_case_file(case_path(name, file));
   apply_overrides(root, overrides);
   return Simulation<D>(build_scene(read_case<D>(root)));
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mpsdem/bodies/hydrodynamic_loads.hpp"
 #include "mpsdem/core/error.hpp"
 
 namespace mpsdem {
@@ -13,26 +14,47 @@ template <int D>
 Simulation<D>::Simulation(Scene<D> scene)
     : scene_(std::move(scene)),
       fluid_(scene_.spec.mps),
-      search_(scene_.spec.mps.cutoff(), scene_.spec.neighbor_skin * scene_.spec.mps.spacing) {
+      search_(scene_.spec.mps.cutoff(), scene_.spec.neighbor_skin * scene_.spec.mps.spacing,
+              scene_.spec.mps.w_density.re) {
   auto& ps = scene_.particles;
   search_.update(ps.x, true);
-  fluid_.update_density_and_surface(ps, search_.list());
+  fluid_.update_density_and_surface(ps, search_.near_list());
   // The domain: the solids' bounding box with a margin, and one extra box height above for splashes.
   Vec<D> lo = Vec<D>::Constant(1e300), hi = Vec<D>::Constant(-1e300);
-  for (std::size_t i = 0; i < ps.fluid_begin; ++i) {
+  const std::size_t fixed_end = scene_.bodies.empty() ? ps.fluid_begin : scene_.bodies.front().begin;
+  for (std::size_t i = 0; i < (fixed_end > 0 ? fixed_end : ps.size()); ++i) {
     lo = lo.cwiseMin(ps.x[i]);
     hi = hi.cwiseMax(ps.x[i]);
-  }
-  if (ps.fluid_begin == 0) {
-    for (const auto& x : ps.x) {
-      lo = lo.cwiseMin(x);
-      hi = hi.cwiseMax(x);
-    }
   }
   const double margin = 2.0 * scene_.spec.mps.cutoff();
   domain_lo_ = lo - Vec<D>::Constant(margin);
   domain_hi_ = hi + Vec<D>::Constant(margin);
   domain_hi_[D - 1] += hi[D - 1] - lo[D - 1];
+  loads_.assign(scene_.bodies.size(), BodyLoads<D>{});
+  dem_stats_.assign(scene_.bodies.size(), DemStats{});
+
+  // NUMERICS trap 3: the DEM step must resolve the contact period of a whole body pressed on with
+  // all its DEM particles at once (at least 20 steps per period).
+  const auto& dem = scene_.dem;
+  for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
+    double k_max = 0.0;
+    for (const auto& sp : dem.spheres()) {
+      if (sp.body != b) continue;
+      for (const auto& pn : dem.panels()) {
+        if (dem.has_pair(sp.material, pn.material)) k_max = std::max(k_max, dem.parameters(sp.material, pn.material).stiffness);
+      }
+    }
+    const std::size_t n = scene_.dem_particles(b);
+    if (n == 0 || k_max == 0.0) continue;
+    const double period = 2.0 * M_PI / std::sqrt(n * k_max / scene_.bodies[b].mass);
+    const double per_period = period / scene_.spec.dem.dt;
+    if (per_period < 20.0) {
+      warnings_.push_back(fmt::format(
+          "body '{}': the DEM step {:.2e} s gives {:.1f} steps per contact period ({:.2e} s with all {} DEM "
+          "particles in contact, k = {:.3g} N/m); at least 20 are needed: lower dem.dt",
+          scene_.bodies[b].name, scene_.spec.dem.dt, per_period, period, n, k_max));
+    }
+  }
 }
 
 template <int D>
@@ -48,8 +70,9 @@ double Simulation<D>::next_dt() const {
   const auto& ps = scene_.particles;
   double vmax2 = 0.0;
   const std::size_t n = ps.size();
+  const std::size_t first = scene_.bodies.empty() ? ps.fluid_begin : scene_.bodies.front().begin;
 #pragma omp parallel for reduction(max : vmax2) schedule(static)
-  for (std::size_t i = ps.fluid_begin; i < n; ++i) vmax2 = std::max(vmax2, ps.v[i].squaredNorm());
+  for (std::size_t i = first; i < n; ++i) vmax2 = std::max(vmax2, ps.v[i].squaredNorm());
   const double l0 = scene_.spec.mps.spacing;
   double dt = ts.dt_max;
   if (vmax2 > 0.0) dt = std::min(dt, ts.cfl * l0 / std::sqrt(vmax2));
@@ -58,11 +81,99 @@ double Simulation<D>::next_dt() const {
   if (left > 0.0 && dt > left) dt = left;
   if (ts.dt_min > 0.0 && dt < ts.dt_min && left > ts.dt_min) {
     throw SimulationFault("dt_below_minimum",
-                          fmt::format("time step {:.3e} s fell below time.dt_min = {:.3e} s (fastest fluid "
-                                      "particle {:.3g} m/s)",
+                          fmt::format("time step {:.3e} s fell below time.dt_min = {:.3e} s (fastest particle "
+                                      "{:.3g} m/s)",
                                       dt, ts.dt_min, std::sqrt(vmax2)));
   }
   return dt;
+}
+
+template <int D>
+void Simulation<D>::step_bodies(double dt) {
+  auto& ps = scene_.particles;
+  auto& bodies = scene_.bodies;
+  const auto& spec = scene_.spec;
+  const std::size_t nb = bodies.size();
+  const auto pressure = pressure_loads(ps, bodies);
+  const auto viscous = viscous_loads(ps, search_.list(), bodies, spec.mps);
+  // The explicit coupling of a body with the incompressible fluid is unstable (a step-to-step sign
+  // flip of the load) when the fluid's added mass exceeds the body's. The bodies move with the
+  // fluid load relaxed as F_used += w (F - F_used), w = M / (M + C rho_f V): exactly the scheme
+  // with an artificial added mass C rho_f V, stable for any true added mass below M + 2 C rho_f V,
+  // and with the same steady state; it only lags load changes by about C rho_f V / M steps.
+  relaxed_fluid_.resize(nb);
+  std::vector<Wrench<D>> held(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    loads_[b] = BodyLoads<D>{};
+    loads_[b].pressure = pressure[b];
+    loads_[b].viscous = viscous[b];
+    loads_[b].gravity.force = bodies[b].mass * spec.mps.gravity;
+    Wrench<D> fluid = pressure[b];
+    fluid += viscous[b];
+    const double c = spec.bodies[b].added_mass_coefficient * spec.mps.density;
+    const double w = bodies[b].mass / (bodies[b].mass + c * bodies[b].volume);
+    auto& r = relaxed_fluid_[b];
+    if (first_body_step_) {
+      // A body at rest starts with the fluid's load (buoyancy); one launched with a velocity starts
+      // from none, so the launching impulse is shared with the fluid as by an added mass.
+      r = bodies[b].state.velocity.norm() > 0.0 ? Wrench<D>{} : fluid;
+    }
+    if (!first_body_step_ || bodies[b].state.velocity.norm() > 0.0) {
+      r.force += w * (fluid.force - r.force);
+      if constexpr (D == 2) {
+        const double wr = bodies[b].inertia / (bodies[b].inertia + c * bodies[b].volume_inertia);
+        r.moment += wr * (fluid.moment - r.moment);
+      } else {
+        const double wr = bodies[b].inertia.trace() / (bodies[b].inertia.trace() + c * bodies[b].volume_inertia.trace());
+        r.moment += wr * (fluid.moment - r.moment);
+      }
+    }
+    held[b] = r;
+    held[b] += loads_[b].gravity;
+    dem_stats_[b] = DemStats{};
+  }
+  first_body_step_ = false;
+  auto& dem = scene_.dem;
+  if (dem.empty()) {
+    for (std::size_t b = 0; b < nb; ++b) bodies[b].integrate(held[b], dt);
+  } else {
+    const int n = std::max(1, static_cast<int>(std::ceil(dt / spec.dem.dt - 1e-9)));
+    const double h = dt / n;
+    // Candidate pairs for this step: reach = the farthest a DEM particle can move in dt.
+    double reach = 0.0;
+    for (std::size_t bi = 0; bi < nb; ++bi) {
+      const auto& b = bodies[bi];
+      double rmax = 0.0;
+      for (const auto& q : b.local_x) rmax = std::max(rmax, q.norm());
+      double w = 0.0;
+      if constexpr (D == 2) {
+        w = std::abs(b.state.omega);
+      } else {
+        w = b.state.omega.norm();
+      }
+      const double accel = held[bi].force.norm() / b.mass + 10.0 * spec.mps.gravity.norm();
+      reach = std::max(reach, (b.state.velocity.norm() + w * rmax) * dt + accel * dt * dt);
+    }
+    dem.prepare(ps, bodies, 2.0 * reach + 0.05 * spec.mps.spacing);
+    std::vector<Wrench<D>> fn, ft;
+    std::vector<DemStats> st;
+    for (int k = 0; k < n; ++k) {
+      dem.forces(ps, bodies, h, fn, ft, st);
+      for (std::size_t b = 0; b < nb; ++b) {
+        Wrench<D> total = held[b];
+        total += fn[b];
+        total += ft[b];
+        bodies[b].integrate(total, h);
+        loads_[b].contact_normal.force += fn[b].force / n;
+        loads_[b].contact_normal.moment += fn[b].moment / n;
+        loads_[b].contact_tangential.force += ft[b].force / n;
+        loads_[b].contact_tangential.moment += ft[b].moment / n;
+        dem_stats_[b].contacts = std::max(dem_stats_[b].contacts, st[b].contacts);
+        dem_stats_[b].max_overlap = std::max(dem_stats_[b].max_overlap, st[b].max_overlap);
+      }
+    }
+  }
+  for (const auto& b : bodies) b.place_particles(ps);
 }
 
 template <int D>
@@ -70,6 +181,11 @@ StepReport Simulation<D>::advance(double dt) {
   StepReport r;
   r.dt = dt;
   r.fluid = fluid_.step(scene_.particles, search_, dt, timer_);
+  if (!scene_.bodies.empty()) {
+    auto t = timer_.scope(Phase::Bodies);
+    step_bodies(dt);
+    r.dem_substeps = scene_.dem.empty() ? 0 : std::max(1, static_cast<int>(std::ceil(dt / scene_.spec.dem.dt - 1e-9)));
+  }
   ++step_;
   time_ = scene_.spec.time.adaptive ? time_ + dt : static_cast<double>(step_) * dt;
   return r;
@@ -89,6 +205,11 @@ void Simulation<D>::check_state() const {
                           fmt::format("non-finite value on fluid particle {} (position ({}), velocity ({}), "
                                       "pressure {})",
                                       bad, fmt::join(ps.x[bad], ", "), fmt::join(ps.v[bad], ", "), ps.p[bad]));
+  }
+  for (const auto& b : scene_.bodies) {
+    if (!b.state.position.allFinite() || !b.state.velocity.allFinite()) {
+      throw SimulationFault("not_finite", fmt::format("non-finite state of body '{}'", b.name));
+    }
   }
   std::size_t out = n;
 #pragma omp parallel for reduction(min : out) schedule(static)

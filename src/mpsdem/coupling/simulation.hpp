@@ -1,8 +1,14 @@
 #pragma once
-// The state of a run and one step of it, read top to bottom: time-step choice, the fluid step
-// (mps/), then (with bodies) loads, DEM sub-steps and the placing of body particles.
+// The state of a run and one coupled MPS-DEM step, read top to bottom (paper, Fig. 1):
+//   1. the fluid step (mps/), with the bodies' particles where the last step left them;
+//   2. the fluid's loads on each body: pressure (eq. 14-15) and viscous shear;
+//   3. n = dt / dt_dem DEM sub-steps: contact forces recomputed (eq. 9-10, summed as eq. 12-13),
+//      fluid loads and gravity held, each body integrated (eq. 11);
+//   4. the bodies' particles placed at the new pose.
 #include <string>
+#include <vector>
 
+#include "mpsdem/bodies/rigid_body.hpp"
 #include "mpsdem/core/phase_timer.hpp"
 #include "mpsdem/mps/fluid_step.hpp"
 #include "mpsdem/neighbors/neighbor_list.hpp"
@@ -12,6 +18,7 @@ namespace mpsdem {
 
 struct StepReport {
   double dt = 0.0;
+  int dem_substeps = 0;
   FluidStepStats fluid;
 };
 
@@ -42,7 +49,17 @@ class Simulation {
   const Vec<D>& domain_min() const { return domain_lo_; }
   const Vec<D>& domain_max() const { return domain_hi_; }
 
+  const std::vector<RigidBody<D>>& bodies() const { return scene_.bodies; }
+  // Loads of the last step (contact parts averaged over its DEM sub-steps).
+  const std::vector<BodyLoads<D>>& body_loads() const { return loads_; }
+  // Per body over the last step: most simultaneous contacts, deepest overlap [m].
+  const std::vector<DemStats>& dem_stats() const { return dem_stats_; }
+  // Start-up warnings (for example a DEM step too long for the contact stiffness).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
  private:
+  void step_bodies(double dt);
+
   Scene<D> scene_;
   FluidSolver<D> fluid_;
   NeighborSearch<D> search_;
@@ -50,6 +67,11 @@ class Simulation {
   double time_ = 0.0;
   std::size_t step_ = 0;
   Vec<D> domain_lo_, domain_hi_;
+  std::vector<BodyLoads<D>> loads_;
+  std::vector<Wrench<D>> relaxed_fluid_;  // the fluid loads the bodies move with (see step_bodies)
+  bool first_body_step_ = true;
+  std::vector<DemStats> dem_stats_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace mpsdem

@@ -47,7 +47,7 @@ std::vector<SolidPoint<2>> polyline_points(const std::vector<Vec<2>>& pts, bool 
 
   std::vector<SolidPoint<2>> out;
   for (int layer = 0; layer <= layers; ++layer) {
-    const double off = layer * l0;
+    const double off = (layer + 0.5) * l0;  // particles sit half a spacing inside the solid
     std::vector<Vec<2>> q(nv);
     for (std::size_t v = 0; v < nv; ++v) q[v] = pts[v] - off * mitre[v] * vert_n[v];
     for (std::size_t s = 0; s < ns; ++s) {
@@ -57,19 +57,25 @@ std::vector<SolidPoint<2>> polyline_points(const std::vector<Vec<2>>& pts, bool 
       if ((b - a).dot(orig) <= 0.0) continue;  // the offset segment vanished inside a corner
       const double len = (b - a).norm();
       const int intervals = std::max(1, static_cast<int>(std::lround(len / l0)));
+      const double h = len / intervals;
       for (int i = 0; i < intervals; ++i) {
         const double t = static_cast<double>(i) / intervals;
         const Vec<2> nrm = (i == 0) ? vert_n[s] : seg_n[s];
-        out.push_back({a + t * (b - a), layer == 0 ? nrm : Vec<2>::Zero(), layer});
+        out.push_back({a + t * (b - a), layer == 0 ? nrm : Vec<2>::Zero(), layer, static_cast<int>(s), i == 0, h, 0});
       }
     }
-    if (!closed) out.push_back({q[nv - 1], layer == 0 ? vert_n[nv - 1] : Vec<2>::Zero(), layer});
+    if (!closed) {
+      out.push_back({q[nv - 1], layer == 0 ? vert_n[nv - 1] : Vec<2>::Zero(), layer, static_cast<int>(ns - 1),
+                     true, (pts[nv - 1] - pts[nv - 2]).norm() / std::max(1L, std::lround((pts[nv - 1] - pts[nv - 2]).norm() / l0)), 0});
+    }
   }
   return out;
 }
 
 template <int D>
 std::vector<SolidPoint<D>> box_tank_points(const Vec<D>& min, const Vec<D>& max, double l0, int layers) {
+  // Cells of size s ~ l0 tile the tank; solid particles sit at the centres of the cells outside it,
+  // the wall layer in the first ring (half a cell outside the inner faces).
   IVec<D> n;
   Vec<D> s;
   for (int d = 0; d < D; ++d) {
@@ -77,29 +83,38 @@ std::vector<SolidPoint<D>> box_tank_points(const Vec<D>& min, const Vec<D>& max,
     s[d] = (max[d] - min[d]) / n[d];
   }
   std::vector<SolidPoint<D>> out;
-  IVec<D> k = IVec<D>::Constant(-layers);
-  auto upper = [&](int d) { return d == D - 1 ? n[d] : n[d] + layers; };
+  IVec<D> k = IVec<D>::Constant(-layers - 1);
+  auto upper = [&](int d) { return d == D - 1 ? n[d] - 1 : n[d] + layers; };
   while (true) {
     int layer = 0;
     bool inside = true;
+    int face = -1;
     Vec<D> nrm = Vec<D>::Zero();
     for (int d = 0; d < D; ++d) {
       const bool vertical = d == D - 1;
-      const int below = -k[d];
-      const int above = vertical ? -1 : k[d] - n[d];
+      const int below = -1 - k[d];                   // 0 in the first ring below min
+      const int above = vertical ? -1 : k[d] - n[d];  // 0 in the first ring above max
       if (below >= 0 || above >= 0) inside = false;
       layer = std::max({layer, below, above});
-      if (below == 0) nrm[d] += 1.0;
-      if (above == 0) nrm[d] -= 1.0;
+      if (below == 0) {
+        nrm[d] += 1.0;
+        face = 2 * d;
+      }
+      if (above == 0) {
+        nrm[d] -= 1.0;
+        face = 2 * d + 1;
+      }
     }
     if (!inside) {
       Vec<D> x;
-      for (int d = 0; d < D; ++d) x[d] = min[d] + k[d] * s[d];
-      out.push_back({x, layer == 0 ? Vec<D>(nrm.normalized()) : Vec<D>::Zero(), layer});
+      for (int d = 0; d < D; ++d) x[d] = min[d] + (k[d] + 0.5) * s[d];
+      const bool edge = (nrm.array() != 0.0).count() > 1;
+      out.push_back({x, layer == 0 ? Vec<D>(nrm.normalized()) : Vec<D>::Zero(), layer, std::max(face, 0), edge,
+                     s.minCoeff(), 0});
     }
     int d = 0;
     while (d < D && ++k[d] > upper(d)) {
-      k[d] = -layers;
+      k[d] = -layers - 1;
       ++d;
     }
     if (d == D) break;
@@ -108,7 +123,45 @@ std::vector<SolidPoint<D>> box_tank_points(const Vec<D>& min, const Vec<D>& max,
 }
 
 template <int D>
-void append_solid(ParticleSet<D>& ps, std::vector<SolidPoint<D>> points, double l0, std::int32_t body) {
+std::vector<SolidPoint<D>> box_body_points(const Vec<D>& min, const Vec<D>& max, double l0, int layers) {
+  IVec<D> n;
+  Vec<D> s;
+  for (int d = 0; d < D; ++d) {
+    n[d] = std::max(1, static_cast<int>(std::lround((max[d] - min[d]) / l0)));
+    s[d] = (max[d] - min[d]) / n[d];
+  }
+  // Particles at the centres of the cells tiling the box, the surface layer in the outermost ring.
+  std::vector<SolidPoint<D>> out;
+  IVec<D> k = IVec<D>::Zero();
+  while (true) {
+    int depth = 1 << 30, face = 0;
+    Vec<D> nrm = Vec<D>::Zero();
+    for (int d = 0; d < D; ++d) {
+      const int lo = k[d], hi = n[d] - 1 - k[d];
+      if (lo < depth) depth = lo, face = 2 * d;
+      if (hi < depth) depth = hi, face = 2 * d + 1;
+      if (lo == 0) nrm[d] -= 1.0;
+      if (hi == 0) nrm[d] += 1.0;
+    }
+    if (depth <= layers) {
+      Vec<D> x;
+      for (int d = 0; d < D; ++d) x[d] = min[d] + (k[d] + 0.5) * s[d];
+      const bool edge = (nrm.array() != 0.0).count() > 1;
+      out.push_back({x, depth == 0 ? Vec<D>(nrm.normalized()) : Vec<D>::Zero(), depth, face, edge, s.minCoeff(), 0});
+    }
+    int d = 0;
+    while (d < D && ++k[d] > n[d] - 1) {
+      k[d] = 0;
+      ++d;
+    }
+    if (d == D) break;
+  }
+  return out;
+}
+
+template <int D>
+std::vector<SolidPoint<D>> append_solid(ParticleSet<D>& ps, std::vector<SolidPoint<D>> points, double l0,
+                                        std::int32_t body) {
   std::stable_sort(points.begin(), points.end(),
                    [](const SolidPoint<D>& a, const SolidPoint<D>& b) { return a.layer < b.layer; });
   PointGrid<D> accepted(l0);
@@ -144,11 +197,14 @@ void append_solid(ParticleSet<D>& ps, std::vector<SolidPoint<D>> points, double 
     ps.add(p.x, Kind::Dummy, body, found ? kept[best].normal : Vec<D>::Zero(),
            found ? static_cast<std::int32_t>(base + best) : -1);
   }
+  return kept;
 }
 
 template std::vector<SolidPoint<2>> box_tank_points<2>(const Vec<2>&, const Vec<2>&, double, int);
 template std::vector<SolidPoint<3>> box_tank_points<3>(const Vec<3>&, const Vec<3>&, double, int);
-template void append_solid<2>(ParticleSet<2>&, std::vector<SolidPoint<2>>, double, std::int32_t);
-template void append_solid<3>(ParticleSet<3>&, std::vector<SolidPoint<3>>, double, std::int32_t);
+template std::vector<SolidPoint<2>> box_body_points<2>(const Vec<2>&, const Vec<2>&, double, int);
+template std::vector<SolidPoint<3>> box_body_points<3>(const Vec<3>&, const Vec<3>&, double, int);
+template std::vector<SolidPoint<2>> append_solid<2>(ParticleSet<2>&, std::vector<SolidPoint<2>>, double, std::int32_t);
+template std::vector<SolidPoint<3>> append_solid<3>(ParticleSet<3>&, std::vector<SolidPoint<3>>, double, std::int32_t);
 
 }  // namespace mpsdem

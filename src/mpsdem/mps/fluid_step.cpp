@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "mpsdem/core/error.hpp"
+#include "mpsdem/mps/contact_film.hpp"
 #include "mpsdem/mps/free_surface.hpp"
 
 namespace mpsdem {
@@ -11,10 +12,11 @@ template <int D>
 FluidSolver<D>::FluidSolver(const MpsParameters<D>& params)
     : params_(params),
       solver_(make_pressure_solver(params.pressure_solver, params.solver_tolerance,
-                                   params.solver_max_iterations)) {}
+                                   params.solver_max_iterations, params.amg_reuse)) {}
 
 template <int D>
 void FluidSolver<D>::update_density_and_surface(ParticleSet<D>& ps, const NeighborList& nl) const {
+  // nl: pairs within at least re_density (the near list).
   const Range all{0, ps.size()};
   number_density(ps, nl, params_.w_density, all, kAllKinds, ps.n);
   const SurfaceRule rule{params_.n0(), params_.density_constants.f0, params_.surface_density,
@@ -60,24 +62,30 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     auto t = timer.scope(Phase::Neighbors);
     stats.neighbor_rebuild = search.update(ps.x) || stats.neighbor_rebuild;
   }
-  const auto& nl = search.list();
+  const auto& nl = search.list();        // within the largest radius
+  const auto& near = search.near_list();  // within re_density
 
   // 2. Number density n* and free surface at the predicted positions.
   {
     auto t = timer.scope(Phase::DensitySurface);
-    update_density_and_surface(ps, nl);
+    update_density_and_surface(ps, near);
+    if (params_.contact_film) {
+      stats.film_particles =
+          apply_contact_film(ps, nl, params_.film_radius(), params_.density, params_.gravity,
+                             0.5 * params_.spacing).film;
+    }
   }
 
   // 3. PPE with the mixed source of eq. 8, warm-started from the last pressure.
   {
     auto t = timer.scope(Phase::PpeAssembly);
-    divergence(ps, nl, params_.w_density, params_.n0(), Range{0, n}, kAllKinds, u_star_, div_);
-    assemble_pressure_system(ps, nl, params_, dt, div_, system_);
+    divergence(ps, near, params_.w_density, params_.n0(), Range{0, n}, kAllKinds, u_star_, div_);
+    assemble_pressure_system(ps, near, nl, params_, dt, div_, system_);
   }
   {
     auto t = timer.scope(Phase::PpeSolve);
     stats.solve = solver_->solve(system_.a, system_.b, system_.x);
-    stats.unknowns = system_.particle_of.size();
+    stats.unknowns = system_.unknowns;
     if (!stats.solve.converged) {
       throw SimulationFault(
           "ppe_not_converged",
@@ -96,7 +104,8 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const std::int32_t r = system_.row_of[i];
-      double p = r >= 0 ? system_.x[r] : 0.0;
+      if (r >= 0 && static_cast<std::size_t>(r) >= system_.unknowns) continue;  // prescribed (film)
+      double p = r >= 0 ? system_.x[system_.slot_of[i]] : 0.0;
       if (clamp && p < 0.0) p = 0.0;
       ps.p[i] = p;
     }
@@ -108,7 +117,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     stats.surface_particles = surface;
 
     // 5. Correction: u = u* - dt/rho grad p, r = r* + dt (u - u*).
-    pressure_gradient(ps, nl, params_, system_, grad_p_);
+    pressure_gradient(ps, near, params_, system_, grad_p_);
     const double c = dt / params_.density;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = fb; i < n; ++i) {

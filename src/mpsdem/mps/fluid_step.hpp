@@ -17,6 +17,7 @@ struct FluidStepStats {
   SolveStats solve;
   std::size_t unknowns = 0;
   std::size_t surface_particles = 0;
+  std::size_t film_particles = 0;
   bool neighbor_rebuild = false;
 };
 
@@ -32,6 +33,8 @@ class FluidSolver {
   void update_density_and_surface(ParticleSet<D>& ps, const NeighborList& nl) const;
 
   const MpsParameters<D>& parameters() const { return params_; }
+  // The last step's pressure system (which particles carried a pressure in the gradient).
+  const PressureSystem<D>& pressure_system() const { return system_; }
 
  private:
   MpsParameters<D> params_;

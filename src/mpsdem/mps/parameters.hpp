@@ -28,11 +28,13 @@ struct MpsParameters {
   double surface_check = 0.97;     // n/n0 below this: free surface if |F| > asymmetry * |F0|
   double surface_asymmetry = 0.9;
   bool clamp_negative_pressure = true;
+  bool contact_film = true;        // prescribed wet-film pressure where two solids touch
   PressureOperator pressure_operator = PressureOperator::Consistent;
   double laplacian_weight = 1.0;   // beta: weight of eq. 6 in the consistent operator
   std::string pressure_solver = "cg-jacobi";
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
   int solver_max_iterations = 2000;
+  int amg_reuse = 1;               // amg-cg: rebuild the AMG hierarchy every amg_reuse steps
 
   // Derived by finalize().
   Kernel w_density{0.0};
@@ -47,7 +49,11 @@ struct MpsParameters {
     laplacian_constants = lattice_constants<D>(spacing, w_laplacian.re);
   }
   double n0() const { return density_constants.n0; }
-  double cutoff() const { return std::max(w_density.re, w_laplacian.re); }
+  // Solids closer than this are in a contact film (mps/contact_film.hpp).
+  double film_radius() const { return 2.5 * spacing; }
+  double cutoff() const {
+    return std::max({w_density.re, w_laplacian.re, contact_film ? film_radius() : 0.0});
+  }
 };
 
 }  // namespace mpsdem

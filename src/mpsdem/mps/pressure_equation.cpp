@@ -13,11 +13,13 @@ void number_unknowns(const ParticleSet<D>& ps, PressureSystem<D>& sys) {
   const std::size_t n = ps.size();
   sys.row_of.assign(n, -1);
   sys.particle_of.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ps.kind[i] != Kind::Dummy && !ps.surface[i]) {
+  for (int pass = 0; pass < 2; ++pass) {  // unknowns, then prescribed (film) pressures
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ps.kind[i] == Kind::Dummy || ps.surface[i] || ps.film[i] != pass) continue;
       sys.row_of[i] = static_cast<std::int32_t>(sys.particle_of.size());
       sys.particle_of.push_back(static_cast<std::uint32_t>(i));
     }
+    if (pass == 0) sys.unknowns = sys.particle_of.size();
   }
 }
 
@@ -26,7 +28,7 @@ template <int D>
 void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& w,
                                double n0, PressureSystem<D>& sys) {
   auto& op = sys.div;
-  const std::size_t rows = sys.particle_of.size();
+  const std::size_t rows = sys.particle_of.size();  // unknown and prescribed rows
   op.offsets.assign(rows + 1, 0);
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
@@ -70,11 +72,12 @@ void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl,
 }  // namespace
 
 template <int D>
-void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
+void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near, const NeighborList& nl,
                               const MpsParameters<D>& params, double dt,
                               const std::vector<double>& divergence, PressureSystem<D>& sys) {
   number_unknowns(ps, sys);
-  const std::size_t rows = sys.particle_of.size();
+  const std::size_t rows = sys.unknowns;
+  const std::size_t all_rows = sys.particle_of.size();
   const bool consistent = params.pressure_operator == PressureOperator::Consistent;
   const double beta = consistent ? params.laplacian_weight : 1.0;
   const auto& lc = params.laplacian_constants;
@@ -88,7 +91,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
   const std::size_t fb = ps.fluid_begin;
   const std::size_t nf = ps.size() - fb;
   if (consistent) {
-    build_divergence_operator(ps, nl, params.w_density, params.n0(), sys);
+    build_divergence_operator(ps, near, params.w_density, params.n0(), sys);
     const auto& op = sys.div;
     t_off.assign(nf + 1, 0);
     for (std::uint32_t f : op.fluid) ++t_off[f - fb + 1];
@@ -96,7 +99,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
     t_row.resize(op.fluid.size());
     t_coef.resize(op.fluid.size());
     std::vector<std::size_t> fill(t_off.begin(), t_off.end() - 1);
-    for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t r = 0; r < all_rows; ++r) {
       for (std::size_t k = op.offsets[r]; k < op.offsets[r + 1]; ++k) {
         const std::size_t pos = fill[op.fluid[k] - fb]++;
         t_row[pos] = static_cast<std::uint32_t>(r);
@@ -105,9 +108,22 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
     }
   }
 
+  // The linear system has one row per non-dummy particle, in particle order (so its size and
+  // numbering only change when particles do, and a solver may reuse its setup across steps):
+  // the unknowns' rows carry eq. 8, the others are identities holding their prescribed value.
+  const std::size_t n = ps.size();
+  sys.slot_of.assign(n, -1);
+  std::vector<std::uint32_t> slot_particle;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] == Kind::Dummy) continue;
+    sys.slot_of[i] = static_cast<std::int32_t>(slot_particle.size());
+    slot_particle.push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::size_t slots = slot_particle.size();
+  auto slot_of_row = [&](std::size_t r) { return sys.slot_of[sys.particle_of[r]]; };
+
   // Row-by-row accumulation (Gustavson): A = D D^T + c_lap * (eq. 6 pattern), straight into CSR.
-  // Pass 1 counts the distinct columns of each row, pass 2 fills them in ascending order.
-  std::vector<int> outer(rows + 1, 0);
+  // Pass 1 counts the distinct columns of each row, pass 2 fills them (sorted) with their values.
   auto row_columns = [&](std::size_t r, std::vector<int>& mark, std::vector<int>& cols) {
     cols.clear();
     const std::size_t i = sys.particle_of[r];
@@ -122,16 +138,19 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
       const auto& op = sys.div;
       for (std::size_t k = op.offsets[r]; k < op.offsets[r + 1]; ++k) {
         const std::size_t f = op.fluid[k] - fb;
-        for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) touch(static_cast<int>(t_row[q]));
+        for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) {
+          if (t_row[q] < rows) touch(static_cast<int>(t_row[q]));
+        }
       }
     }
     if (c_lap > 0.0) {
       for (std::uint32_t j : nl.of(i)) {
-        if (sys.row_of[j] >= 0 && (ps.x[j] - ps.x[i]).norm() < w_lap.re) touch(sys.row_of[j]);
+        const std::int32_t rj = sys.row_of[j];
+        if (rj >= 0 && static_cast<std::size_t>(rj) < rows && (ps.x[j] - ps.x[i]).norm() < w_lap.re) touch(rj);
       }
     }
-    std::sort(cols.begin(), cols.end());
   };
+  std::vector<int> row_nnz(rows, 0);
 #pragma omp parallel
   {
     std::vector<int> mark(rows, -1);
@@ -139,33 +158,56 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
 #pragma omp for schedule(dynamic, 256)
     for (std::size_t r = 0; r < rows; ++r) {
       row_columns(r, mark, cols);
-      outer[r + 1] = static_cast<int>(cols.size());
+      row_nnz[r] = static_cast<int>(cols.size());
     }
   }
-  for (std::size_t r = 0; r < rows; ++r) outer[r + 1] += outer[r];
+  std::vector<int> outer(slots + 1, 0);
+  for (std::size_t k = 0; k < slots; ++k) {
+    const std::int32_t r = sys.row_of[slot_particle[k]];
+    outer[k + 1] = outer[k] + ((r >= 0 && static_cast<std::size_t>(r) < rows) ? row_nnz[r] : 1);
+  }
 
-  sys.a.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(rows));
-  sys.a.resizeNonZeros(outer[rows]);
+  sys.a.resize(static_cast<Eigen::Index>(slots), static_cast<Eigen::Index>(slots));
+  sys.a.resizeNonZeros(outer[slots]);
   std::copy(outer.begin(), outer.end(), sys.a.outerIndexPtr());
   int* a_cols = sys.a.innerIndexPtr();
   double* a_vals = sys.a.valuePtr();
-  sys.b.resize(static_cast<Eigen::Index>(rows));
-  sys.x.resize(static_cast<Eigen::Index>(rows));
+  sys.b.resize(static_cast<Eigen::Index>(slots));
+  sys.x.resize(static_cast<Eigen::Index>(slots));
   const PressureSource src{params.density, dt, params.gamma, params.n0()};
 #pragma omp parallel
   {
     std::vector<int> mark(rows, -1);
     std::vector<double> value(rows, 0.0);
     std::vector<int> cols;
+    std::vector<std::pair<int, double>> entries;
 #pragma omp for schedule(dynamic, 256)
-    for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t k = 0; k < slots; ++k) {
+      const std::size_t i = slot_particle[k];
+      const std::int32_t ri = sys.row_of[i];
+      if (ri < 0 || static_cast<std::size_t>(ri) >= rows) {
+        // p = 0 (free surface, dry wall) or prescribed (film): an identity row.
+        a_cols[outer[k]] = static_cast<int>(k);
+        a_vals[outer[k]] = 1.0;
+        sys.b[static_cast<Eigen::Index>(k)] = ri >= 0 ? ps.p[i] : 0.0;
+        sys.x[static_cast<Eigen::Index>(k)] = sys.b[static_cast<Eigen::Index>(k)];
+        continue;
+      }
+      const std::size_t r = static_cast<std::size_t>(ri);
       row_columns(r, mark, cols);
-      const std::size_t i = sys.particle_of[r];
+      double known = 0.0;  // prescribed pressures moved to the right-hand side
       if (consistent) {
         const auto& op = sys.div;
-        for (std::size_t k = op.offsets[r]; k < op.offsets[r + 1]; ++k) {
-          const std::size_t f = op.fluid[k] - fb;
-          for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) value[t_row[q]] += op.coef[k].dot(t_coef[q]);
+        for (std::size_t e = op.offsets[r]; e < op.offsets[r + 1]; ++e) {
+          const std::size_t f = op.fluid[e] - fb;
+          for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) {
+            const double a = op.coef[e].dot(t_coef[q]);
+            if (t_row[q] < rows) {
+              value[t_row[q]] += a;
+            } else {
+              known -= a * ps.p[sys.particle_of[t_row[q]]];
+            }
+          }
         }
       }
       if (c_lap > 0.0) {
@@ -175,32 +217,43 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
           const double wij = w_lap((ps.x[j] - ps.x[i]).norm());
           if (wij == 0.0) continue;
           diag += wij;
-          if (sys.row_of[j] >= 0) value[sys.row_of[j]] -= c_lap * wij;
+          const std::int32_t rj = sys.row_of[j];
+          if (rj < 0) continue;  // p_j = 0
+          if (static_cast<std::size_t>(rj) < rows) {
+            value[rj] -= c_lap * wij;
+          } else {
+            known += c_lap * wij * ps.p[j];
+          }
         }
         value[r] += c_lap * diag;
       }
-      int k = outer[r];
+      entries.clear();
       for (int c : cols) {
-        a_cols[k] = c;
-        a_vals[k] = value[c];
+        entries.emplace_back(slot_of_row(static_cast<std::size_t>(c)), value[c]);
         value[c] = 0.0;
-        ++k;
+      }
+      std::sort(entries.begin(), entries.end());
+      int pos = outer[k];
+      for (const auto& [c, v] : entries) {
+        a_cols[pos] = c;
+        a_vals[pos] = v;
+        ++pos;
       }
       // div u = target after the correction, written as -(D grad)p = -source: A p = -source.
-      sys.b[static_cast<Eigen::Index>(r)] = -mixed_source(src, divergence[i], ps.n[i]);
-      sys.x[static_cast<Eigen::Index>(r)] = ps.p[i];
+      sys.b[static_cast<Eigen::Index>(k)] = -mixed_source(src, divergence[i], ps.n[i]) + known;
+      sys.x[static_cast<Eigen::Index>(k)] = ps.p[i];
     }
   }
 }
 
 template <int D>
-void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& nl,
+void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
                        const MpsParameters<D>& params, const PressureSystem<D>& sys,
                        std::vector<Vec<D>>& grad) {
   const std::size_t n = ps.size();
   const std::size_t fb = ps.fluid_begin;
   if (params.pressure_operator == PressureOperator::Laplacian) {
-    gradient(ps, nl, params.w_density, params.n0(), Range{fb, n}, kAllKinds, ps.p, grad);
+    gradient(ps, near, params.w_density, params.n0(), Range{fb, n}, kAllKinds, ps.p, grad);
     return;
   }
   // -D^T p, gathered per fluid particle through the transpose (deterministic order).
@@ -215,10 +268,10 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& nl,
   }
 }
 
-template void assemble_pressure_system<2>(const ParticleSet<2>&, const NeighborList&,
+template void assemble_pressure_system<2>(const ParticleSet<2>&, const NeighborList&, const NeighborList&,
                                           const MpsParameters<2>&, double, const std::vector<double>&,
                                           PressureSystem<2>&);
-template void assemble_pressure_system<3>(const ParticleSet<3>&, const NeighborList&,
+template void assemble_pressure_system<3>(const ParticleSet<3>&, const NeighborList&, const NeighborList&,
                                           const MpsParameters<3>&, double, const std::vector<double>&,
                                           PressureSystem<3>&);
 template void pressure_gradient<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,

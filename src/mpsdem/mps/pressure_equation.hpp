@@ -1,7 +1,8 @@
 #pragma once
 // The pressure Poisson equation (eq. 8) as a symmetric positive definite system A p = b over the
-// unknowns: fluid and wall particles not on the free surface (p = 0 there, Dirichlet); dummy
-// particles are outside the system.
+// unknowns: fluid and wall particles not on the free surface (p = 0 there, Dirichlet) and not in
+// a contact film (their pressure is prescribed beforehand, a Dirichlet value); dummy particles
+// are outside the system.
 //
 // Two discretisations of the Laplacian on the left of eq. 8 (docs/theory.md, "The PPE operator"):
 //  - Laplacian: eq. 6 with lambda of eq. 7, as the paper writes it.
@@ -34,12 +35,17 @@ struct DivergenceOperator {
 
 template <int D>
 struct PressureSystem {
+  // The linear system, one slot per non-dummy particle in particle order; slots of particles
+  // that are not unknowns are identity rows holding their value (0 or the film pressure).
   CsrMatrix a;                             // [1/m^2]
-  Eigen::VectorXd b;                       // [Pa/m^2]
+  Eigen::VectorXd b;                       // [Pa/m^2] (identity rows: Pa)
   Eigen::VectorXd x;                       // [Pa], warm start on entry to the solver
-  std::vector<std::int32_t> row_of;        // particle -> row, -1 when not an unknown
+  std::vector<std::int32_t> slot_of;       // particle -> slot, -1 for dummies
+  // The rows of eq. 8 and of D: unknowns first, then prescribed (film) pressures.
+  std::size_t unknowns = 0;                // rows [0, unknowns) are solved
+  std::vector<std::int32_t> row_of;        // particle -> row, -1 when p = 0 or a dummy
   std::vector<std::uint32_t> particle_of;  // row -> particle
-  DivergenceOperator<D> div;               // filled for the consistent operator
+  DivergenceOperator<D> div;               // over all rows; filled for the consistent operator
 };
 
 struct PressureSource {
@@ -57,15 +63,17 @@ inline double mixed_source(const PressureSource& s, double div_u, double n) {
 
 // divergence: <div u*>_i of eq. 5 for every particle; ps.n and ps.surface at the predicted
 // positions. x is set to the particles' current pressure (warm start).
+// near: pairs within re_density; nl: pairs within re_laplacian.
 template <int D>
-void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& nl,
+void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near, const NeighborList& nl,
                               const MpsParameters<D>& params, double dt,
                               const std::vector<double>& divergence, PressureSystem<D>& sys);
 
 // grad p at the fluid particles, the one that matches the assembled operator: -D^T p for the
 // consistent operator, eq. 4 (dummies carrying their wall particle's pressure) for the Laplacian.
+// near: pairs within re_density.
 template <int D>
-void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& nl,
+void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
                        const MpsParameters<D>& params, const PressureSystem<D>& sys,
                        std::vector<Vec<D>>& grad);
 

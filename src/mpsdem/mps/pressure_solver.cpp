@@ -4,6 +4,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "mpsdem/core/error.hpp"
+#include "mpsdem/mps/hypre_solver.hpp"
 
 namespace mpsdem {
 
@@ -44,10 +45,21 @@ class EigenCg final : public PressureSolver {
 
 }  // namespace
 
-std::vector<std::string> pressure_solver_names() { return {"cg-jacobi", "cg-ic"}; }
+std::vector<std::string> pressure_solver_names() {
+#ifdef MPSDEM_HAVE_HYPRE
+  return {"cg-jacobi", "cg-ic", "amg-cg"};
+#else
+  return {"cg-jacobi", "cg-ic"};
+#endif
+}
 
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
-                                                     int max_iterations) {
+                                                     int max_iterations, int amg_reuse) {
+#ifdef MPSDEM_HAVE_HYPRE
+  if (name == "amg-cg") return make_hypre_amg_cg(tolerance, max_iterations, amg_reuse);
+#else
+  (void)amg_reuse;
+#endif
   if (name == "cg-ic") {
     return std::make_unique<EigenCg<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>>(
         name, tolerance, max_iterations);

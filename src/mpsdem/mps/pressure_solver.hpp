@@ -23,9 +23,11 @@ class PressureSolver {
   virtual std::string name() const = 0;
 };
 
-// Names: "cg-ic" (CG, incomplete Cholesky), "cg-jacobi" (CG, diagonal preconditioner).
+// Names: "cg-jacobi" (CG, diagonal preconditioner), "cg-ic" (CG, incomplete Cholesky), "amg-cg"
+// (CG, hypre BoomerAMG; when built with hypre). amg_reuse: rebuild the AMG hierarchy every so many
+// solves.
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
-                                                     int max_iterations);
+                                                     int max_iterations, int amg_reuse = 1);
 std::vector<std::string> pressure_solver_names();
 
 }  // namespace mpsdem

@@ -23,14 +23,17 @@ struct NeighborList {
 template <int D>
 class NeighborSearch {
  public:
-  // cutoff: the largest interaction radius; skin: extra margin that lets the list be reused.
-  NeighborSearch(double cutoff, double skin);
+  // cutoff: the largest interaction radius; skin: extra margin that lets the list be reused;
+  // near_cutoff (optional, <= cutoff): a second, shorter list for the short-range operators.
+  NeighborSearch(double cutoff, double skin, double near_cutoff = 0.0);
 
   // Rebuilds the list when particles were added/removed or any moved more than skin/2 since the
   // last build. Returns true when it rebuilt.
   bool update(const std::vector<Vec<D>>& x, bool force = false);
 
   const NeighborList& list() const { return list_; }
+  // Pairs within near_cutoff + skin (the full list when no near cutoff was given).
+  const NeighborList& near_list() const { return near_cutoff_ > 0.0 ? near_ : list_; }
   double cutoff() const { return cutoff_; }
   double radius() const { return cutoff_ + skin_; }
   std::size_t builds() const { return builds_; }
@@ -43,7 +46,9 @@ class NeighborSearch {
 
   double cutoff_;
   double skin_;
+  double near_cutoff_;
   NeighborList list_;
+  NeighborList near_;
   std::vector<Vec<D>> x_at_build_;
   std::vector<std::uint32_t> cell_of_;
   std::vector<std::uint32_t> cell_start_;

@@ -8,7 +8,8 @@
 namespace mpsdem {
 
 template <int D>
-NeighborSearch<D>::NeighborSearch(double cutoff, double skin) : cutoff_(cutoff), skin_(skin) {
+NeighborSearch<D>::NeighborSearch(double cutoff, double skin, double near_cutoff)
+    : cutoff_(cutoff), skin_(skin), near_cutoff_(near_cutoff < cutoff ? near_cutoff : 0.0) {
   if (!(cutoff > 0.0) || !(skin >= 0.0)) throw Error("NeighborSearch: cutoff must be > 0, skin >= 0");
 }
 
@@ -117,6 +118,26 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x) {
     visit(i, [&](std::uint32_t j) { list_.index[k++] = j; });
     std::sort(list_.index.begin() + static_cast<std::ptrdiff_t>(list_.offsets[i]),
               list_.index.begin() + static_cast<std::ptrdiff_t>(list_.offsets[i + 1]));
+  }
+  if (near_cutoff_ > 0.0) {
+    // The near list: the same pairs filtered by the shorter radius (same order).
+    const double r2 = (near_cutoff_ + skin_) * (near_cutoff_ + skin_);
+    near_.offsets.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t c = 0;
+      for (std::uint32_t j : list_.of(i)) c += (x[j] - x[i]).squaredNorm() < r2;
+      near_.offsets[i + 1] = c;
+    }
+    for (std::size_t i = 0; i < n; ++i) near_.offsets[i + 1] += near_.offsets[i];
+    near_.index.resize(near_.offsets[n]);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t k = near_.offsets[i];
+      for (std::uint32_t j : list_.of(i)) {
+        if ((x[j] - x[i]).squaredNorm() < r2) near_.index[k++] = j;
+      }
+    }
   }
   x_at_build_ = x;
   ++builds_;

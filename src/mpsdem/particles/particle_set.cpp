@@ -28,6 +28,7 @@ void ParticleSet<D>::permute(const std::vector<std::size_t>& order) {
   gather(mirror, order);
   gather(surface, order);
   gather(dem, order);
+  gather(film, order);
   for (auto& m : mirror) {
     if (m >= 0) m = new_index[m];
   }

@@ -30,6 +30,8 @@ struct ParticleSet {
   std::vector<std::int32_t> mirror;    // dummy: the wall particle whose pressure it carries; else -1
   std::vector<std::uint8_t> surface;   // 1 where the particle is on the free surface (p = 0)
   std::vector<std::uint8_t> dem;       // 1 where the particle also takes part in DEM contact
+  std::vector<std::uint8_t> film;      // 1 on solid particles in contact with another solid: their
+                                       // pressure is prescribed (the wet contact film), not solved
   std::size_t fluid_begin = 0;         // first fluid index (see layout contract above)
 
   std::size_t size() const { return x.size(); }
@@ -48,6 +50,7 @@ struct ParticleSet {
     mirror.push_back(mirror_id);
     surface.push_back(0);
     dem.push_back(0);
+    film.push_back(0);
   }
 
   // Keeps the particles for which keep[i] is true, in order; returns the old index of each kept one.

@@ -60,13 +60,14 @@ ProbeSet<D>::ProbeSet(const std::vector<ProbeSpec<D>>& specs, const std::filesys
         column = "pressure_Pa";
         break;
       case T::WaveGauge:
-        comment.push_back(fmt::format("wave gauge '{}' at horizontal ({}): highest fluid particle within {} m",
-                                      s.name, fmt::join(s.position.head(D - 1), ", "), s.radius));
+        comment.push_back(fmt::format("wave gauge '{}' at horizontal ({}): top of the highest fluid particle "
+                                      "(centre + {} m) within {} m",
+                                      s.name, fmt::join(s.position.head(D - 1), ", "), s.surface_offset, s.radius));
         column = "elevation_m";
         break;
       case T::SurgeFront:
-        comment.push_back(fmt::format("surge front '{}': largest fluid position along ({})", s.name,
-                                      fmt::join(s.direction, ", ")));
+        comment.push_back(fmt::format("surge front '{}': largest fluid position along ({}), plus half a "
+                                      "spacing (the particle's cell)", s.name, fmt::join(s.direction, ", ")));
         column = "front_m";
         break;
     }
@@ -83,8 +84,8 @@ void ProbeSet<D>::sample(double time, const ParticleSet<D>& ps) {
     double v = 0.0;
     switch (s.type) {
       case T::Pressure: v = probe_pressure(ps, s.position, s.radius); break;
-      case T::WaveGauge: v = probe_elevation(ps, s.position, s.radius); break;
-      case T::SurgeFront: v = probe_front(ps, s.direction); break;
+      case T::WaveGauge: v = probe_elevation(ps, s.position, s.radius) + s.surface_offset; break;
+      case T::SurgeFront: v = probe_front(ps, s.direction) + s.surface_offset; break;
     }
     series_[k].add(time, {v});
   }

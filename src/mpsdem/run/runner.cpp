@@ -12,6 +12,7 @@
 #include "mpsdem/core/error.hpp"
 #include "mpsdem/coupling/simulation.hpp"
 #include "mpsdem/io/atomic_file.hpp"
+#include "mpsdem/io/csv_series.hpp"
 #include "mpsdem/io/vtk_writer.hpp"
 #include "mpsdem/probes/probes.hpp"
 #include "mpsdem/version.hpp"
@@ -43,11 +44,82 @@ std::string hms(double seconds) {
   return fmt::format("{:02}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60);
 }
 
+// bodies/<name>.csv: pose, velocities and the loads by origin (2D: per metre of width).
+template <int D>
+std::vector<std::string> body_columns() {
+  std::vector<std::string> c;
+  const char* ax = "xyz";
+  for (int d = 0; d < D; ++d) c.push_back(fmt::format("{}_m", ax[d]));
+  if constexpr (D == 2) {
+    c.push_back("angle_rad");
+  } else {
+    for (const char* q : {"qw", "qx", "qy", "qz"}) c.push_back(q);
+  }
+  for (int d = 0; d < D; ++d) c.push_back(fmt::format("v{}_m_s", ax[d]));
+  if constexpr (D == 2) {
+    c.push_back("omega_rad_s");
+  } else {
+    for (int d = 0; d < 3; ++d) c.push_back(fmt::format("omega{}_rad_s", ax[d]));
+  }
+  for (const char* part : {"pressure", "viscous", "contact_normal", "contact_tangential", "gravity"}) {
+    for (int d = 0; d < D; ++d) c.push_back(fmt::format("F{}_{}_N", ax[d], part));
+    if constexpr (D == 2) {
+      c.push_back(fmt::format("Mz_{}_Nm", part));
+    } else {
+      for (int d = 0; d < 3; ++d) c.push_back(fmt::format("M{}_{}_Nm", ax[d], part));
+    }
+  }
+  c.push_back("contacts");
+  c.push_back("max_overlap_m");
+  return c;
+}
+
+template <int D>
+std::vector<double> body_row(const RigidBody<D>& b, const BodyLoads<D>& l, const DemStats& s) {
+  std::vector<double> r;
+  for (int d = 0; d < D; ++d) r.push_back(b.state.position[d]);
+  if constexpr (D == 2) {
+    r.push_back(b.state.orientation);
+  } else {
+    const auto& q = b.state.orientation;
+    for (double v : {q.w(), q.x(), q.y(), q.z()}) r.push_back(v);
+  }
+  for (int d = 0; d < D; ++d) r.push_back(b.state.velocity[d]);
+  if constexpr (D == 2) {
+    r.push_back(b.state.omega);
+  } else {
+    for (int d = 0; d < 3; ++d) r.push_back(b.state.omega[d]);
+  }
+  for (const Wrench<D>* w : {&l.pressure, &l.viscous, &l.contact_normal, &l.contact_tangential, &l.gravity}) {
+    for (int d = 0; d < D; ++d) r.push_back(w->force[d]);
+    if constexpr (D == 2) {
+      r.push_back(w->moment);
+    } else {
+      for (int d = 0; d < 3; ++d) r.push_back(w->moment[d]);
+    }
+  }
+  r.push_back(static_cast<double>(s.contacts));
+  r.push_back(s.max_overlap);
+  return r;
+}
+
 template <int D>
 class Outputs {
  public:
   Outputs(const Simulation<D>& sim, const fs::path& dir)
-      : sim_(sim), dir_(dir), pvd_(dir / "series.pvd"), probes_(sim.spec().probes, dir / "probes") {}
+      : sim_(sim), dir_(dir), pvd_(dir / "series.pvd"), probes_(sim.spec().probes, dir / "probes") {
+    if (sim.bodies().empty()) return;
+    fs::create_directories(dir / "bodies");
+    for (const auto& b : sim.bodies()) {
+      bodies_.emplace_back(dir / "bodies" / (b.name + ".csv"),
+                           std::vector<std::string>{
+                               fmt::format("rigid body '{}': mass {:.6g} kg{}; centre of mass, orientation, velocities "
+                                           "and loads by origin (contact loads averaged over the DEM sub-steps)",
+                                           b.name, b.mass, D == 2 ? " per metre of width" : ""),
+                               D == 2 ? "units: m, rad, s, N and N m per metre of width" : "units: m, s, N, N m"},
+                           body_columns<D>());
+    }
+  }
 
   void frame() {
     if (!sim_.spec().output.vtk) return;
@@ -56,14 +128,23 @@ class Outputs {
     pvd_.add(sim_.time(), name);
     pvd_.write();
   }
-  void sample() { probes_.sample(sim_.time(), sim_.particles()); }
-  void flush() const { probes_.flush(); }
+  void sample() {
+    probes_.sample(sim_.time(), sim_.particles());
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      bodies_[b].add(sim_.time(), body_row(sim_.bodies()[b], sim_.body_loads()[b], sim_.dem_stats()[b]));
+    }
+  }
+  void flush() const {
+    probes_.flush();
+    for (const auto& b : bodies_) b.flush();
+  }
 
  private:
   const Simulation<D>& sim_;
   fs::path dir_;
   PvdSeries pvd_;
   ProbeSet<D> probes_;
+  std::vector<CsvSeries> bodies_;
   std::size_t frames_ = 0;
 };
 
@@ -81,6 +162,9 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
 
   Simulation<D> sim(std::move(scene));
   const auto& spec = sim.spec();
+  if (opt.progress) {
+    for (const auto& w : sim.warnings()) fmt::print(stderr, "mpsdem: warning: {}\n", w);
+  }
   Outputs<D> out(sim, opt.out_dir);
   RunResult result;
   long long ppe_iterations = 0;
@@ -170,6 +254,16 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   j["time_step"] = {{"adaptive", spec.time.adaptive}, {"min_s", result.steps ? dt_min_seen : 0.0},
                     {"max_s", dt_max_seen}};
   j["neighbor_builds"] = sim.neighbors().builds();
+  j["warnings"] = sim.warnings();
+  nlohmann::json bodies = nlohmann::json::array();
+  for (std::size_t b = 0; b < sim.bodies().size(); ++b) {
+    const auto& body = sim.bodies()[b];
+    bodies.push_back({{"name", body.name}, {"mass_kg", body.mass}, {"particles", body.end - body.begin},
+                      {"dem_particles", sim.scene().dem_particles(b)},
+                      {"initial_shift_m", std::vector<double>(sim.scene().initial_shift[b].data(),
+                                                              sim.scene().initial_shift[b].data() + D)}});
+  }
+  j["bodies"] = bodies;
   nlohmann::json phases;
   for (int p = 0; p < static_cast<int>(Phase::Count); ++p) {
     phases[std::string(kPhaseNames[p])] = sim.timer().seconds(static_cast<Phase>(p));

@@ -11,7 +11,17 @@
 #include "mpsdem/geometry/solid_points.hpp"
 #include "mpsdem/setup/scene.hpp"
 
+#include <map>
+#include <tuple>
+
 namespace mpsdem {
+
+template <int D>
+std::size_t Scene<D>::dem_particles(std::size_t body) const {
+  std::size_t n = 0;
+  for (const auto& sp : dem.spheres()) n += sp.body == body;
+  return n;
+}
 
 template <int D>
 SceneCounts Scene<D>::counts() const {
@@ -124,6 +134,196 @@ std::vector<std::pair<Vec<D>, Vec<D>>> fluid_nodes(const CaseSpec<D>& spec) {
   return out;
 }
 
+
+// DEM membership of a point on a wall or body surface.
+template <int D>
+bool carries_dem(const SolidPoint<D>& p, const std::vector<int>& chosen, int segments) {
+  if (p.layer != 0) return false;
+  if (chosen.empty()) return true;
+  const auto has = [&](int s) { return std::find(chosen.begin(), chosen.end(), s) != chosen.end(); };
+  // A vertex starts segment p.segment and ends the previous one: it is a corner of both.
+  return has(p.segment) || (p.vertex && has((p.segment + segments - 1) % segments));
+}
+
+// The DEM panels of a wall-layer point (see DemPanel): one on a flat part of the wall, one per
+// flat part meeting at a corner, each reaching only to the corner. `surface` is the flat part.
+template <int D>
+std::vector<DemPanel<D>> wall_panels(const WallSpec<D>& w, const SolidPoint<D>& p, double l0) {
+  std::vector<DemPanel<D>> out;
+  auto extent = [](double sigma, double h, bool whole) {
+    if (whole) return std::pair<double, double>{-0.5 * h, 0.5 * h};
+    return sigma > 0.0 ? std::pair<double, double>{0.0, 0.5 * h} : std::pair<double, double>{-0.5 * h, 0.0};
+  };
+  if constexpr (D == 2) {
+    if (w.type == WallSpec<D>::Type::Polyline) {
+      const std::size_t nv = w.points.size();
+      const int ns = static_cast<int>(w.closed ? nv : nv - 1);
+      auto seg = [&](int s, Vec<2>& dir, Vec<2>& n, double& h) {
+        const Vec<2> a = w.points[s], b = w.points[(s + 1) % nv];
+        dir = (b - a).normalized();
+        const Vec<2> left(-dir.y(), dir.x());
+        n = w.fluid_left ? left : Vec<2>(-left);
+        h = (b - a).norm() / std::max(1L, std::lround((b - a).norm() / l0));
+      };
+      auto add = [&](int s, double lo, double hi, const Vec<2>& n) {
+        DemPanel<2> pn{};
+        pn.surface = static_cast<std::uint32_t>(s);
+        pn.normal = n;
+        pn.lo = Vec<1>(lo);
+        pn.hi = Vec<1>(hi);
+        out.push_back(pn);
+      };
+      Vec<2> dir, n;
+      double h;
+      const bool first_open = !w.closed && p.vertex && p.segment == 0 && (p.x - w.points[0]).norm() < 0.9 * l0;
+      const bool last_open = !w.closed && p.vertex && (p.x - w.points[nv - 1]).norm() < 0.9 * l0;
+      if (!p.vertex || first_open || last_open) {
+        seg(p.segment, dir, n, h);
+        add(p.segment, -0.5 * h, 0.5 * h, n);
+        return out;
+      }
+      // A corner: the start of segment p.segment and the end of the one before.
+      const int s_out = p.segment, s_in = (p.segment + ns - 1) % ns;
+      seg(s_out, dir, n, h);
+      auto [lo, hi] = extent(Vec<2>(n.y(), -n.x()).dot(dir), h, false);
+      add(s_out, lo, hi, n);
+      seg(s_in, dir, n, h);
+      std::tie(lo, hi) = extent(Vec<2>(n.y(), -n.x()).dot(Vec<2>(-dir)), h, false);
+      add(s_in, lo, hi, n);
+      return out;
+    }
+  }
+  // Box tank: one panel per inner face the point lies on, clipped at the edges it shares.
+  const double tol = 1e-6 * l0;
+  auto cell = [&](int a) { return (w.max[a] - w.min[a]) / std::max(1L, std::lround((w.max[a] - w.min[a]) / l0)); };
+  std::vector<std::pair<int, Vec<D>>> faces;  // face id, normal into the fluid
+  for (int a = 0; a < D; ++a) {
+    if (std::abs(p.x[a] - (w.min[a] - 0.5 * cell(a))) < tol) faces.push_back({2 * a, Vec<D>::Unit(a)});
+    if (a < D - 1 && std::abs(p.x[a] - (w.max[a] + 0.5 * cell(a))) < tol) faces.push_back({2 * a + 1, Vec<D>(-Vec<D>::Unit(a))});
+  }
+  for (const auto& [f, n] : faces) {
+    DemPanel<D> pn{};
+    pn.surface = static_cast<std::uint32_t>(f);
+    pn.normal = n;
+    for (int k = 0; k < D - 1; ++k) {
+      // The tangent axis k of this face, and whether another face of the point lies across it.
+      Vec<D> t = Vec<D>::Zero();
+      for (int a = 0; a < D; ++a) {
+        Vec<D> probe = Vec<D>::Unit(a);
+        if (std::abs(panel_coordinates<D>(probe, n)[k]) > 0.5) t = probe;
+      }
+      const int a = [&] { int m = 0; t.cwiseAbs().maxCoeff(&m); return m; }();
+      const double h = cell(a);
+      bool clipped = false;
+      double sigma = 0.0;
+      for (const auto& [g, m] : faces) {
+        if (g != f && std::abs(m[a]) > 0.5) {
+          clipped = true;
+          sigma = panel_coordinates<D>(m, n)[k];
+        }
+      }
+      const auto [lo, hi] = extent(sigma, h, !clipped);
+      pn.lo[k] = lo;
+      pn.hi[k] = hi;
+    }
+    out.push_back(pn);
+  }
+  return out;
+}
+
+// Pressure panels of a body (eq. 14: n ds per wall particle) that tile its drawn outline: each
+// face's area n_f A_f is shared among the wall particles on it, a particle on k faces taking a
+// 1/k share on each. Sum over the body: the exact closed-surface integral.
+template <int D>
+std::vector<Vec<D>> body_panels(const BodySpec<D>& b, const std::vector<SolidPoint<D>>& pts) {
+  std::vector<Vec<D>> panel(pts.size(), Vec<D>::Zero());
+  // faces[f] = (normal * area); on[k] = faces particle k lies on
+  std::vector<Vec<D>> face_vec;
+  std::vector<std::vector<int>> on(pts.size());
+  if constexpr (D == 2) {
+    if (b.shape == BodySpec<D>::Shape::Polygon) {
+      const std::size_t nv = b.polygon.size();
+      const bool ccw = polygon_area(b.polygon) > 0.0;
+      for (std::size_t e = 0; e < nv; ++e) {
+        const Vec<2> d = b.polygon[(e + 1) % nv] - b.polygon[e];
+        const Vec<2> out = ccw ? Vec<2>(d.y(), -d.x()) : Vec<2>(-d.y(), d.x());  // |out| = edge length
+        face_vec.push_back(out);
+      }
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        if (pts[k].layer != 0) continue;
+        on[k].push_back(pts[k].segment);
+        if (pts[k].vertex) on[k].push_back(static_cast<int>((pts[k].segment + nv - 1) % nv));
+      }
+    }
+  }
+  if (b.shape == BodySpec<D>::Shape::Box) {
+    const Vec<D> e = b.max - b.min;
+    for (int a = 0; a < D; ++a) {
+      const double area = e.prod() / e[a];
+      face_vec.push_back(-area * Vec<D>::Unit(a));
+      face_vec.push_back(area * Vec<D>::Unit(a));
+    }
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      if (pts[k].layer != 0) continue;
+      // Faces the particle lies on: its outward normal's non-zero components.
+      Vec<D> n = pts[k].normal;
+      for (int a = 0; a < D; ++a) {
+        if (n[a] < -1e-9) on[k].push_back(2 * a);
+        if (n[a] > 1e-9) on[k].push_back(2 * a + 1);
+      }
+    }
+  }
+  std::vector<double> weight(face_vec.size(), 0.0);
+  for (const auto& f : on)
+    for (int fi : f) weight[fi] += 1.0 / f.size();
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    for (int fi : on[k]) panel[k] += face_vec[fi] * (1.0 / on[k].size()) / weight[fi];
+  }
+  return panel;
+}
+
+template <int D>
+bool inside_body(const BodySpec<D>& b, const Vec<D>& p, double tol) {
+  if constexpr (D == 2) {
+    if (b.shape == BodySpec<D>::Shape::Polygon) return point_in_polygon(b.polygon, p, tol);
+  }
+  for (int d = 0; d < D; ++d) {
+    if (p[d] < b.min[d] - tol || p[d] > b.max[d] + tol) return false;
+  }
+  return true;
+}
+
+// Mass, centre of mass and inertia of a uniform body.
+template <int D>
+void mass_properties(const BodySpec<D>& b, RigidBody<D>& body) {
+  if constexpr (D == 2) {
+    if (b.shape == BodySpec<D>::Shape::Polygon) {
+      const PolygonMass m = polygon_mass(b.polygon);
+      const double rho = b.mass > 0.0 ? b.mass / m.area : b.density;
+      body.mass = rho * m.area;
+      body.inertia = rho * m.polar_moment;
+      body.volume = m.area;
+      body.volume_inertia = m.polar_moment;
+      body.state.position = m.centroid;
+      return;
+    }
+  }
+  const Vec<D> e = b.max - b.min;
+  const double volume = e.prod();
+  body.mass = b.mass > 0.0 ? b.mass : b.density * volume;
+  body.volume = volume;
+  body.state.position = 0.5 * (b.min + b.max);
+  if constexpr (D == 2) {
+    body.volume_inertia = volume * (e[0] * e[0] + e[1] * e[1]) / 12.0;
+  } else {
+    body.volume_inertia = Mat<3>::Zero();
+    body.volume_inertia(0, 0) = volume * (e[1] * e[1] + e[2] * e[2]) / 12.0;
+    body.volume_inertia(1, 1) = volume * (e[0] * e[0] + e[2] * e[2]) / 12.0;
+    body.volume_inertia(2, 2) = volume * (e[0] * e[0] + e[1] * e[1]) / 12.0;
+  }
+  body.inertia = (body.mass / volume) * body.volume_inertia;
+}
+
 }  // namespace
 
 template <int D>
@@ -136,28 +336,154 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
   scene.dummy_layers = auto_layers;
   auto& ps = scene.particles;
 
+  // DEM materials by name.
+  std::vector<std::string> materials;
+  auto material_id = [&](const std::string& m) {
+    auto it = std::find(materials.begin(), materials.end(), m);
+    if (it != materials.end()) return static_cast<int>(it - materials.begin());
+    materials.push_back(m);
+    return static_cast<int>(materials.size() - 1);
+  };
+  std::vector<DemPanel<D>> panels;
+  std::vector<DemSphere<D>> spheres;
+
   // Fixed walls: all in one group, so touching walls share particles instead of doubling them.
   std::vector<SolidPoint<D>> solid;
-  for (const auto& w : spec.walls) {
-    const int layers = w.layers > 0 ? w.layers : auto_layers;
+  std::vector<int> wall_segments;
+  for (std::size_t w = 0; w < spec.walls.size(); ++w) {
+    const auto& ws = spec.walls[w];
+    const int layers = ws.layers > 0 ? ws.layers : auto_layers;
     std::vector<SolidPoint<D>> pts;
     if constexpr (D == 2) {
-      if (w.type == WallSpec<D>::Type::Polyline) {
-        pts = polyline_points(w.points, w.fluid_left, w.closed, l0, layers);
+      if (ws.type == WallSpec<D>::Type::Polyline) {
+        pts = polyline_points(ws.points, ws.fluid_left, ws.closed, l0, layers);
       }
     }
-    if (w.type == WallSpec<D>::Type::BoxTank) pts = box_tank_points<D>(w.min, w.max, l0, layers);
+    if (ws.type == WallSpec<D>::Type::BoxTank) pts = box_tank_points<D>(ws.min, ws.max, l0, layers);
+    for (auto& p : pts) p.source = static_cast<int>(w);
+    wall_segments.push_back(ws.type == WallSpec<D>::Type::Polyline
+                                ? static_cast<int>(ws.closed ? ws.points.size() : ws.points.size() - 1)
+                                : 2 * D - 1);
     solid.insert(solid.end(), pts.begin(), pts.end());
   }
-  append_solid(ps, std::move(solid), l0, kNoBody);
+  const auto kept = append_solid(ps, std::move(solid), l0, kNoBody);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const auto& p = kept[i];
+    const auto& ws = spec.walls[p.source];
+    if (ws.material.empty() || !carries_dem(p, ws.dem_segments, wall_segments[p.source])) continue;
+    ps.dem[i] = 1;
+    for (auto pn : wall_panels(ws, p, l0)) {
+      pn.particle = static_cast<std::uint32_t>(i);
+      pn.material = material_id(ws.material);
+      pn.surface = static_cast<std::uint32_t>(p.source * 4096) + pn.surface;
+      panels.push_back(pn);
+    }
+  }
 
-  // Fluid: lattice nodes not closer than the clearance to any solid particle.
+  // Bodies: boundary particles and dummy layers inside, each body one contiguous range.
+  for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
+    const auto& bs = spec.bodies[b];
+    const int layers = bs.layers > 0 ? bs.layers : auto_layers;
+    std::vector<SolidPoint<D>> pts;
+    int segments = 2 * D;
+    if constexpr (D == 2) {
+      if (bs.shape == BodySpec<D>::Shape::Polygon) {
+        // The fluid is outside: on the right of a counter-clockwise outline.
+        pts = polyline_points(bs.polygon, polygon_area(bs.polygon) < 0.0, true, l0, layers);
+        segments = static_cast<int>(bs.polygon.size());
+      }
+    }
+    if (bs.shape == BodySpec<D>::Shape::Box) pts = box_body_points<D>(bs.min, bs.max, l0, layers);
+    RigidBody<D> body;
+    body.name = bs.name;
+    mass_properties(bs, body);
+    if constexpr (D == 3) body.state.orientation = Eigen::Quaterniond::Identity();
+    body.state.velocity = bs.velocity;
+    body.state.omega = bs.angular_velocity;
+    body.fixed_translation = bs.fixed_translation;
+    body.fixed_rotation = bs.fixed_rotation;
+    body.begin = ps.size();
+    const auto body_pts = append_solid(ps, std::move(pts), l0, static_cast<std::int32_t>(b));
+    body.end = ps.size();
+    body.local_panel = body_panels(bs, body_pts);
+    for (std::size_t k = 0; k < body_pts.size(); ++k) {
+      body.local_x.push_back(body_pts[k].x - body.state.position);
+      body.local_normal.push_back(ps.normal[body.begin + k]);
+      if (!bs.material.empty() && carries_dem(body_pts[k], bs.dem_segments, segments)) {
+        ps.dem[body.begin + k] = 1;
+        spheres.push_back({static_cast<std::uint32_t>(b), body.local_x.back(), spec.dem.radius * l0,
+                           material_id(bs.material)});
+      }
+    }
+    // Corners: the wall particle nearest a corner sits r / sin(half angle) inside it, so a sharp
+    // corner would sink that far into what it hits (1.6 r for the 45 degree corner of a wedge). A
+    // smaller DEM-only sphere tucked into the corner, touching both faces from inside, brings the
+    // contact to within 0.1 l0 of the tip without sticking out of the faces.
+    if constexpr (D == 2) {
+      if (!bs.material.empty() && bs.shape == BodySpec<D>::Shape::Polygon) {
+        const std::size_t nv = bs.polygon.size();
+        const double r = spec.dem.radius * l0;
+        const bool ccw = polygon_area(bs.polygon) > 0.0;
+        for (std::size_t v = 0; v < nv; ++v) {
+          const int prev = static_cast<int>((v + nv - 1) % nv), next = static_cast<int>(v);
+          const bool chosen = bs.dem_segments.empty() ||
+                              std::find(bs.dem_segments.begin(), bs.dem_segments.end(), prev) != bs.dem_segments.end() ||
+                              std::find(bs.dem_segments.begin(), bs.dem_segments.end(), next) != bs.dem_segments.end();
+          if (!chosen) continue;
+          const Vec<2> e_in = (bs.polygon[v] - bs.polygon[(v + nv - 1) % nv]).normalized();
+          const Vec<2> e_out = (bs.polygon[(v + 1) % nv] - bs.polygon[v]).normalized();
+          auto outward = [&](const Vec<2>& e) { return ccw ? Vec<2>(e.y(), -e.x()) : Vec<2>(-e.y(), e.x()); };
+          const Vec<2> bisector = (outward(e_in) + outward(e_out)).normalized();
+          const double s_half = std::clamp(bisector.dot(outward(e_in)), 0.05, 1.0);  // sin(half interior angle)
+          if (s_half > 0.95) continue;  // nearly flat: the wall particles cover it
+          const double rc = std::min(r, 0.1 * l0 / (1.0 / s_half - 1.0));
+          const Vec<2> centre = bs.polygon[v] - (rc / s_half) * bisector;
+          spheres.push_back({static_cast<std::uint32_t>(b), Vec<2>(centre - body.state.position), rc,
+                             material_id(bs.material)});
+        }
+      }
+    }
+    body.place_particles(ps);
+    scene.bodies.push_back(std::move(body));
+  }
+
+  std::map<std::pair<int, int>, ContactParameters> pairs;
+  for (const auto& c : spec.dem.contacts) pairs[std::minmax(material_id(c.a), material_id(c.b))] = c.parameters;
+  scene.dem = DemSystem<D>(spec.dem.radius * l0, std::move(panels), std::move(spheres), std::move(pairs),
+                           materials);
+
+  // Place bodies at the contact distance: a body drawn touching (or overlapping) a wall is moved
+  // out along the wall's normal, so it starts neither with a spring kick nor with a fall
+  // (NUMERICS trap 2).
+  scene.initial_shift.assign(scene.bodies.size(), Vec<D>::Zero());
+  if (spec.dem.separate_initial_overlap && !scene.dem.empty()) {
+    for (int iter = 0; iter < 4; ++iter) {
+      const auto shift = scene.dem.initial_separation(ps, scene.bodies);
+      bool moved = false;
+      for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+        if (shift[b].norm() <= 1e-9 * l0) continue;
+        scene.bodies[b].state.position += shift[b];
+        scene.initial_shift[b] += shift[b];
+        scene.bodies[b].place_particles(ps);
+        moved = true;
+      }
+      if (!moved) break;
+    }
+  }
+
+  // Fluid: lattice nodes outside the bodies and not closer than the clearance to any solid.
   ps.fluid_begin = ps.size();
   const double clearance = spec.fluid_clearance * l0 * (1.0 - 1e-6);
   PointGrid<D> solids(std::max(l0, clearance));
   for (std::size_t i = 0; i < ps.fluid_begin; ++i) solids.insert(ps.x[i], i);
   for (const auto& [p, v] : fluid_nodes(spec)) {
     if (clearance > 0.0 && solids.any_within(p, clearance)) continue;
+    bool in_body = false;
+    for (std::size_t b = 0; b < spec.bodies.size() && !in_body; ++b) {
+      Vec<D> q = p - scene.initial_shift[b];  // the body outline as placed
+      in_body = inside_body(spec.bodies[b], q, 0.0);
+    }
+    if (in_body) continue;
     ps.add(p, Kind::Fluid);
     ps.v.back() = v;
   }

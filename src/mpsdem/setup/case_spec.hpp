@@ -1,9 +1,11 @@
 #pragma once
 // A validated case, in SI units: everything read from case.toml, nothing derived from particles.
+#include <array>
 #include <string>
 #include <vector>
 
 #include "mpsdem/core/vec.hpp"
+#include "mpsdem/dem/contact_law.hpp"
 #include "mpsdem/mps/parameters.hpp"
 
 namespace mpsdem {
@@ -19,6 +21,42 @@ struct WallSpec {
   Vec<D> min = Vec<D>::Zero();    // box tank: the inner faces; open at the top
   Vec<D> max = Vec<D>::Zero();
   int layers = 0;                 // dummy layers behind the wall particles; 0 = enough for the kernel
+  std::string material;           // non-empty: its wall particles are DEM panels of this material
+  std::vector<int> dem_segments;  // polyline segments (or box faces) that carry DEM; empty = all
+};
+
+template <int D>
+struct BodySpec {
+  enum class Shape { Polygon, Box };
+  std::string name;
+  Shape shape = Shape::Polygon;
+  std::vector<Vec<D>> polygon;        // 2D: the outline at t = 0 [m]
+  Vec<D> min = Vec<D>::Zero();        // box corners at t = 0 [m]
+  Vec<D> max = Vec<D>::Zero();
+  double density = 0.0;               // kg/m^3; or
+  double mass = 0.0;                  // kg (2D: per metre of width), when > 0 it wins
+  Vec<D> velocity = Vec<D>::Zero();   // initial, of the centre of mass [m/s]
+  Angular<D> angular_velocity = zero_angular<D>();  // [rad/s]
+  std::array<bool, D> fixed_translation{};
+  std::array<bool, AngularTraits<D>::dofs> fixed_rotation{};
+  std::string material;               // non-empty: its boundary particles are DEM spheres
+  std::vector<int> dem_segments;      // polygon edges (box faces) that carry DEM; empty = all
+  int layers = 0;                     // dummy layers inside; 0 = enough for the kernel
+  // Stabilisation of the explicit fluid-body coupling: the fluid loads are relaxed with the weight
+  // M / (M + C rho_f V) (docs/theory.md); C = added_mass_coefficient, 0 turns it off.
+  double added_mass_coefficient = 2.0;
+};
+
+struct DemContactSpec {
+  std::string a, b;  // material names
+  ContactParameters parameters;
+};
+
+struct DemSpec {
+  double dt = 1.0e-6;                 // DEM sub-step [s]
+  double radius = 0.5;                // DEM particle radius, in l0
+  bool separate_initial_overlap = true;
+  std::vector<DemContactSpec> contacts;
 };
 
 template <int D>
@@ -40,6 +78,8 @@ struct ProbeSpec {
   Vec<D> position = Vec<D>::Zero();  // pressure: the point; wave gauge: horizontal position
   double radius = 0.0;               // pressure: averaging radius [m]; wave gauge: half-width [m]
   Vec<D> direction = Vec<D>::Zero(); // surge front: the direction of travel
+  double surface_offset = 0.0;       // wave gauge, surge front: half a spacing beyond the last
+                                     // particle's centre, where its cell (its water) ends [m]
 };
 
 struct TimeSpec {
@@ -65,12 +105,14 @@ struct CaseSpec {
   TimeSpec time;
   OutputSpec output;
   double fluid_clearance = 0.5;       // fluid lattice nodes closer than this (in l0) to a solid are dropped
-  Vec<D> lattice_origin = Vec<D>::Zero();
+  Vec<D> lattice_origin = Vec<D>::Zero();  // set to (l0/2, ...) by the reader unless given
   double neighbor_skin = 0.2;         // Verlet skin, in l0
   double max_particles = 5.0e7;       // refuse bigger cases before allocating
   std::vector<WallSpec<D>> walls;
   std::vector<FluidRegionSpec<D>> fluid_regions;
   std::vector<ProbeSpec<D>> probes;
+  std::vector<BodySpec<D>> bodies;
+  DemSpec dem;
 };
 
 }  // namespace mpsdem

@@ -57,6 +57,7 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
     }
     const std::string path = o.substr(0, eq);
     const std::string text = o.substr(eq + 1);
+    const bool remove = text.empty();  // "key=" removes the key (back to its default)
     toml::table parsed;
     try {
       parsed = toml::parse("v = " + text);
@@ -83,7 +84,11 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
     }
     const auto& last = parts.back();
     if (last.index >= 0) throw InputError(path, "--set cannot replace one element of an array");
-    t->insert_or_assign(last.key, *parsed.get("v"));
+    if (remove) {
+      t->erase(last.key);
+    } else {
+      t->insert_or_assign(last.key, *parsed.get("v"));
+    }
   }
 }
 
@@ -131,16 +136,20 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   m.laplacian_weight = t.number("laplacian_weight", 1.0);
   if (!(m.laplacian_weight >= 0.0)) t.fail("laplacian_weight", fmt::format("must be >= 0 (got {})", m.laplacian_weight));
   m.clamp_negative_pressure = t.boolean("clamp_negative_pressure", true);
+  m.contact_film = t.boolean("contact_film", true);
   m.pressure_solver = t.choice("pressure_solver", pressure_solver_names(), "cg-jacobi");
   m.solver_tolerance = t.positive("solver_tolerance", 1.0e-8);
   if (m.solver_tolerance >= 1.0) t.fail("solver_tolerance", "must be < 1 (a relative residual)");
   m.solver_max_iterations = static_cast<int>(t.integer("solver_max_iterations", 2000));
   if (m.solver_max_iterations < 1) t.fail("solver_max_iterations", "must be >= 1");
+  m.amg_reuse = static_cast<int>(t.integer("amg_reuse", 1));
+  if (m.amg_reuse < 1 || m.amg_reuse > 1000) t.fail("amg_reuse", fmt::format("must be in [1, 1000] (got {})", m.amg_reuse));
   c.fluid_clearance = t.number("fluid_clearance", 0.5);
   if (!(c.fluid_clearance >= 0.0 && c.fluid_clearance < 1.5)) {
     t.fail("fluid_clearance", fmt::format("must be in [0, 1.5) particle spacings (got {})", c.fluid_clearance));
   }
-  c.lattice_origin = t.vec<D>("lattice_origin", Vec<D>::Zero());
+  // Fluid particles at cell centres: (k + 1/2) l0 from the origin.
+  c.lattice_origin = t.vec<D>("lattice_origin", Vec<D>::Constant(0.5 * m.spacing));
   c.neighbor_skin = t.number("neighbor_skin", 0.2);
   if (!(c.neighbor_skin >= 0.0 && c.neighbor_skin <= 2.0)) {
     t.fail("neighbor_skin", fmt::format("must be in [0, 2] particle spacings (got {})", c.neighbor_skin));
@@ -191,6 +200,24 @@ void read_output(TomlReader& t, OutputSpec& o, double end) {
   t.finish();
 }
 
+// `material` and `dem_segments` of a wall or body with `segments` straight parts.
+void read_dem_surface(TomlReader& t, int segments, std::string& material, std::vector<int>& chosen) {
+  material = t.string("material", "");
+  if (!material.empty() && !std::regex_match(material, kName)) {
+    t.fail("material", fmt::format("'{}' must be letters, digits, '_' or '-'", material));
+  }
+  if (t.has("dem_segments")) {
+    if (material.empty()) t.fail("dem_segments", "needs a 'material' (the DEM contact material)");
+    for (double v : t.numbers("dem_segments")) {
+      const int k = static_cast<int>(v);
+      if (k != v || k < 0 || k >= segments) {
+        t.fail("dem_segments", fmt::format("{} is not a segment index in [0, {})", v, segments));
+      }
+      chosen.push_back(k);
+    }
+  }
+}
+
 template <int D>
 WallSpec<D> read_wall(TomlReader& t, std::set<std::string>& names, std::size_t index) {
   WallSpec<D> w;
@@ -219,6 +246,10 @@ WallSpec<D> read_wall(TomlReader& t, std::set<std::string>& names, std::size_t i
   const long long layers = t.integer("layers", 0);
   if (layers < 0 || layers > 10) t.fail("layers", fmt::format("must be in [0, 10] (got {})", layers));
   w.layers = static_cast<int>(layers);
+  const int segments = w.type == WallSpec<D>::Type::Polyline
+                           ? static_cast<int>(w.closed ? w.points.size() : w.points.size() - 1)
+                           : 2 * D - 1;
+  read_dem_surface(t, segments, w.material, w.dem_segments);
   t.finish();
   return w;
 }
@@ -272,6 +303,7 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
       p.position = Vec<D>(h[0], h[1], 0.0);
     }
     p.radius = t.positive("half_width", l0);
+    p.surface_offset = 0.5 * l0;
   } else {
     p.type = ProbeSpec<D>::Type::SurgeFront;
     Vec<D> e = Vec<D>::Zero();
@@ -279,9 +311,117 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
     p.direction = t.vec<D>("direction", e);
     if (p.direction.norm() < 1e-12) t.fail("direction", "must be a non-zero vector");
     p.direction.normalize();
+    p.surface_offset = 0.5 * l0;
   }
   t.finish();
   return p;
+}
+
+template <int D>
+BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t index) {
+  BodySpec<D> b;
+  b.name = read_name(t, fmt::format("body{}", index), names);
+  const std::string shape = t.choice("shape", {"polygon", "box"}, D == 2 ? "polygon" : "box");
+  int segments = 0;
+  if (shape == "polygon") {
+    if (D != 2) t.fail("shape", "'polygon' bodies are 2D only; use 'box' in 3D");
+    b.shape = BodySpec<D>::Shape::Polygon;
+    b.polygon = t.points<D>("polygon", 3);
+    if constexpr (D == 2) {
+      const double a = polygon_area(b.polygon);
+      if (std::abs(a) < 1e-12) t.fail("polygon", "has zero area");
+      // Convex: every turn has the sign of the area (the dummy layers are inward offsets).
+      for (std::size_t k = 0; k < b.polygon.size(); ++k) {
+        const Vec<2> e1 = b.polygon[(k + 1) % b.polygon.size()] - b.polygon[k];
+        const Vec<2> e2 = b.polygon[(k + 2) % b.polygon.size()] - b.polygon[(k + 1) % b.polygon.size()];
+        if (cross(e1, e2) * a < -1e-12) t.fail("polygon", fmt::format("must be convex (turns the wrong way at point {})", (k + 1) % b.polygon.size()));
+        if (e1.norm() < 1e-12) t.fail("polygon", fmt::format("points {} and {} coincide", k, (k + 1) % b.polygon.size()));
+      }
+    }
+    segments = static_cast<int>(b.polygon.size());
+  } else {
+    b.shape = BodySpec<D>::Shape::Box;
+    b.min = t.vec<D>("min");
+    b.max = t.vec<D>("max");
+    for (int d = 0; d < D; ++d) {
+      if (!(b.max[d] > b.min[d])) t.fail("max", fmt::format("must exceed min in every axis (axis {})", d));
+    }
+    segments = 2 * D;
+  }
+  const bool has_density = t.has("density"), has_mass = t.has("mass");
+  if (has_density == has_mass) t.fail("density", "give either 'density' (kg/m^3) or 'mass' (kg, per metre in 2D)");
+  if (has_density) b.density = t.positive("density");
+  if (has_mass) b.mass = t.positive("mass");
+  b.velocity = t.vec<D>("velocity", Vec<D>::Zero());
+  if constexpr (D == 2) {
+    b.angular_velocity = t.number("angular_velocity", 0.0);
+  } else {
+    b.angular_velocity = t.vec<3>("angular_velocity", Vec<3>::Zero());
+  }
+  if (t.has("fixed")) {
+    // Strings: "x", "y", "z" (translations), "rx", "ry", "rz" or "rotation" (all rotations).
+    const auto list = t.strings("fixed");
+    for (const auto& f : list) {
+      bool ok = false;
+      for (int d = 0; d < D; ++d) {
+        if (f == std::string(1, "xyz"[d])) b.fixed_translation[d] = ok = true;
+      }
+      if (f == "rotation") {
+        b.fixed_rotation.fill(true);
+        ok = true;
+      }
+      for (int d = 0; d < AngularTraits<D>::dofs; ++d) {
+        const std::string rn = D == 2 ? "rz" : std::string("r") + "xyz"[d];
+        if (f == rn) b.fixed_rotation[d] = ok = true;
+      }
+      if (!ok) t.fail("fixed", fmt::format("'{}' is not one of x, y{}, {}rotation", f, D == 3 ? ", z" : "", D == 3 ? "rx, ry, rz, " : "rz, "));
+    }
+  }
+  read_dem_surface(t, segments, b.material, b.dem_segments);
+  const long long layers = t.integer("layers", 0);
+  if (layers < 0 || layers > 10) t.fail("layers", fmt::format("must be in [0, 10] (got {})", layers));
+  b.layers = static_cast<int>(layers);
+  b.added_mass_coefficient = t.number("added_mass_coefficient", 2.0);
+  if (!(b.added_mass_coefficient >= 0.0 && b.added_mass_coefficient <= 100.0)) {
+    t.fail("added_mass_coefficient", fmt::format("must be in [0, 100] (got {})", b.added_mass_coefficient));
+  }
+  t.finish();
+  return b;
+}
+
+void read_dem(TomlReader& t, DemSpec& s, double fluid_dt) {
+  s.dt = t.positive("dt", 1.0e-6);
+  if (fluid_dt > 0.0 && s.dt > fluid_dt) t.fail("dt", fmt::format("the DEM step {} s is longer than the fluid step {} s", s.dt, fluid_dt));
+  s.radius = t.positive("radius", 0.5);
+  if (s.radius > 2.0) t.fail("radius", fmt::format("must be <= 2 particle spacings (got {})", s.radius));
+  s.separate_initial_overlap = t.boolean("separate_initial_overlap", true);
+  auto contacts = t.tables("contacts");
+  std::set<std::pair<std::string, std::string>> seen;
+  for (auto& c : contacts) {
+    DemContactSpec cs;
+    const auto mats = c.strings("materials");
+    if (mats.size() != 2) c.fail("materials", "expected two material names");
+    cs.a = std::min(mats[0], mats[1]);
+    cs.b = std::max(mats[0], mats[1]);
+    if (!seen.insert({cs.a, cs.b}).second) c.fail("materials", fmt::format("the pair '{}', '{}' is given twice", cs.a, cs.b));
+    auto& p = cs.parameters;
+    p.stiffness = c.positive("stiffness");
+    const bool has_d = c.has("damping"), has_e = c.has("restitution");
+    if (has_d == has_e) c.fail("damping", "give either 'damping' (N s/m) or 'restitution' (0..1)");
+    if (has_d) {
+      p.damping = c.number("damping");
+      if (p.damping < 0.0) c.fail("damping", "must be >= 0");
+    } else {
+      p.restitution = c.number("restitution");
+      if (!(p.restitution > 0.0 && p.restitution <= 1.0)) c.fail("restitution", fmt::format("must be in (0, 1] (got {})", p.restitution));
+    }
+    p.tangential_stiffness = c.positive("tangential_stiffness", p.stiffness);
+    p.friction = c.number("friction");
+    if (p.friction < 0.0) c.fail("friction", "must be >= 0");
+    c.finish();
+    s.contacts.push_back(cs);
+  }
+  t.finish();
 }
 
 // The walls' bounding box, for the "fluid outside the tank" check.
@@ -338,6 +478,40 @@ void check_fluid_inside_walls(const CaseSpec<D>& c) {
   }
 }
 
+// Every pair of materials that can touch (body-wall, body-body) needs a [[dem.contacts]] entry,
+// and every entry must name materials that exist.
+template <int D>
+void check_dem_materials(const CaseSpec<D>& c) {
+  std::set<std::string> wall_mats, body_mats;
+  for (const auto& w : c.walls)
+    if (!w.material.empty()) wall_mats.insert(w.material);
+  for (const auto& b : c.bodies)
+    if (!b.material.empty()) body_mats.insert(b.material);
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (std::size_t k = 0; k < c.dem.contacts.size(); ++k) {
+    const auto& cs = c.dem.contacts[k];
+    for (const auto& m : {cs.a, cs.b}) {
+      if (!wall_mats.count(m) && !body_mats.count(m)) {
+        throw InputError(fmt::format("dem.contacts[{}].materials", k),
+                         fmt::format("no wall or body has material '{}'", m));
+      }
+    }
+    pairs.insert({cs.a, cs.b});
+  }
+  auto need = [&](const std::string& a, const std::string& b, const std::string& what) {
+    if (!pairs.count({std::min(a, b), std::max(a, b)})) {
+      throw InputError("dem.contacts", fmt::format("no entry for materials '{}' and '{}' ({})", std::min(a, b), std::max(a, b), what));
+    }
+  };
+  for (const auto& bm : body_mats) {
+    for (const auto& wm : wall_mats) need(bm, wm, "a body and a wall");
+  }
+  if (c.bodies.size() > 1) {
+    for (const auto& b1 : body_mats)
+      for (const auto& b2 : body_mats) need(b1, b2, "two bodies");
+  }
+}
+
 }  // namespace
 
 template <int D>
@@ -388,8 +562,13 @@ CaseSpec<D> read_case(const toml::table& root) {
   for (std::size_t i = 0; i < probes.size(); ++i) {
     c.probes.push_back(read_probe<D>(probes[i], probe_names, i, c.mps.spacing, c.mps.w_density.re));
   }
+  auto bodies = top.tables("bodies");
+  std::set<std::string> body_names;
+  for (std::size_t i = 0; i < bodies.size(); ++i) c.bodies.push_back(read_body<D>(bodies[i], body_names, i));
+  if (auto dem = top.optional_table("dem")) read_dem(*dem, c.dem, c.time.adaptive ? c.time.dt_max : c.time.dt);
   top.finish();
   check_fluid_inside_walls(c);
+  check_dem_materials(c);
   return c;
 }
 

@@ -12,7 +12,8 @@ namespace mpsdem {
 // Parses a file; a missing file or a TOML syntax error is an InputError.
 toml::table parse_case_file(const std::string& path);
 
-// Applies "a.b.c=value" overrides (value parsed as TOML, else taken as a string).
+// Applies "a.b.c=value" overrides (value parsed as TOML, else taken as a string); "a.b.c="
+// removes the key.
 void apply_overrides(toml::table& root, const std::vector<std::string>& overrides);
 
 // case.dimension (2 or 3).

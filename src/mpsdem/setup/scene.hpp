@@ -1,6 +1,8 @@
 #pragma once
 // The initial state of a run, built from a validated case: particles (fixed walls, then bodies,
 // then fluid; see ParticleSet's layout contract) and the counts the summary prints.
+#include "mpsdem/bodies/rigid_body.hpp"
+#include "mpsdem/dem/dem_system.hpp"
 #include "mpsdem/particles/particle_set.hpp"
 #include "mpsdem/setup/case_spec.hpp"
 
@@ -15,8 +17,12 @@ template <int D>
 struct Scene {
   CaseSpec<D> spec;
   ParticleSet<D> particles;
+  std::vector<RigidBody<D>> bodies;
+  DemSystem<D> dem;
+  std::vector<Vec<D>> initial_shift;  // per body: how far it was moved out of initial overlap [m]
   int dummy_layers = 0;
   SceneCounts counts() const;
+  std::size_t dem_particles(std::size_t body) const;
 };
 
 // Rough particle count before any allocation (for the memory guard and `check`).

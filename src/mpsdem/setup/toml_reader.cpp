@@ -134,6 +134,20 @@ std::vector<double> TomlReader::numbers(const std::string& k) {
   return out;
 }
 
+std::vector<std::string> TomlReader::strings(const std::string& k) {
+  const toml::node* n = node(k);
+  if (!n) fail(k, "required array of strings is missing");
+  const toml::array* a = n->as_array();
+  if (!a) fail(k, "expected an array of strings, got " + type_name(*n));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const auto* s = (*a)[i].as_string();
+    if (!s) throw InputError(fmt::format("{}[{}]", key(k), i), "expected a string");
+    out.push_back(s->get());
+  }
+  return out;
+}
+
 template <int D>
 Vec<D> TomlReader::vec(const std::string& k) {
   const std::vector<double> v = numbers(k);

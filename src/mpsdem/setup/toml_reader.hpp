@@ -39,6 +39,7 @@ class TomlReader {
   template <int D>
   std::vector<Vec<D>> points(const std::string& k, std::size_t min_count);
   std::vector<double> numbers(const std::string& k);
+  std::vector<std::string> strings(const std::string& k);
 
   TomlReader table(const std::string& k);                 // required sub-table
   std::optional<TomlReader> optional_table(const std::string& k);

@@ -1,0 +1,55 @@
+#include "mpsdem/bodies/hydrodynamic_loads.hpp"
+
+#include <cmath>
+
+namespace mpsdem {
+
+template <int D>
+std::vector<Wrench<D>> pressure_loads(const ParticleSet<D>& ps, const std::vector<RigidBody<D>>& bodies) {
+  std::vector<Wrench<D>> out(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const auto& body = bodies[b];
+    const Mat<D> r = body.rotation();
+    for (std::size_t i = body.begin; i < body.end; ++i) {
+      if (ps.kind[i] != Kind::Wall) continue;
+      // Eq. 14: F = -sum p n ds (n out of the body, ds the particle's share of the outline);
+      // eq. 15: T = -sum r_G x (p n ds).
+      const Vec<D> f = -ps.p[i] * (r * body.local_panel[i - body.begin]);
+      out[b].force += f;
+      out[b].moment += cross(Vec<D>(ps.x[i] - body.state.position), f);
+    }
+  }
+  return out;
+}
+
+template <int D>
+std::vector<Wrench<D>> viscous_loads(const ParticleSet<D>& ps, const NeighborList& nl,
+                                     const std::vector<RigidBody<D>>& bodies, const MpsParameters<D>& params) {
+  std::vector<Wrench<D>> out(bodies.size());
+  if (params.viscosity == 0.0) return out;
+  const auto& lc = params.laplacian_constants;
+  // Force on fluid particle i from body particle j: rho V nu 2d/(n0 lambda) (u_j - u_i) W_ij, with
+  // V = l0^d; the body receives the opposite.
+  const double c = params.density * std::pow(params.spacing, D) * params.viscosity * 2.0 * D / (lc.n0 * lc.lambda);
+  for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+    for (std::uint32_t j : nl.of(i)) {
+      const std::int32_t b = ps.body[j];
+      if (b < 0 || ps.kind[j] == Kind::Fluid) continue;
+      const double w = params.w_laplacian((ps.x[j] - ps.x[i]).norm());
+      if (w == 0.0) continue;
+      const Vec<D> f = c * w * (ps.v[i] - ps.v[j]);
+      out[b].force += f;
+      out[b].moment += cross(Vec<D>(ps.x[j] - bodies[b].state.position), f);
+    }
+  }
+  return out;
+}
+
+template std::vector<Wrench<2>> pressure_loads<2>(const ParticleSet<2>&, const std::vector<RigidBody<2>>&);
+template std::vector<Wrench<3>> pressure_loads<3>(const ParticleSet<3>&, const std::vector<RigidBody<3>>&);
+template std::vector<Wrench<2>> viscous_loads<2>(const ParticleSet<2>&, const NeighborList&,
+                                                 const std::vector<RigidBody<2>>&, const MpsParameters<2>&);
+template std::vector<Wrench<3>> viscous_loads<3>(const ParticleSet<3>&, const NeighborList&,
+                                                 const std::vector<RigidBody<3>>&, const MpsParameters<3>&);
+
+}  // namespace mpsdem

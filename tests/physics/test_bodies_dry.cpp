@@ -1,0 +1,81 @@
+// DEM contact without water: a block on a 45 degree plane against the analytic Coulomb solution,
+// restitution of a dropped block, and a block at rest staying at rest.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "support/reference.hpp"
+#include "support/run_case.hpp"
+
+namespace mpsdem {
+namespace {
+
+// Vertical drop of the block's centre at time t on the dry incline with friction mu.
+double incline_drop(double mu, double t, double& speed) {
+  auto sim = testing::load_simulation<2>("sliding_block_dry", {fmt::format("dem.contacts[0].friction={}", mu)});
+  const double y0 = sim.bodies()[0].state.position.y();
+  testing::run_until(sim, t, [](const Simulation<2>&) {});
+  speed = sim.bodies()[0].state.velocity.norm();
+  return y0 - sim.bodies()[0].state.position.y();
+}
+
+TEST(DryIncline, CoulombFrictionMatchesAnalytic) {
+  const auto ref = testing::read_reference("sliding_block_dry", "analytic_block_on_45deg_incline_coulomb.csv");
+  for (const auto& [mu, column] : {std::pair{0.27, "vdrop_dry_mu0.27"}, std::pair{0.36, "vdrop_dry_mu0.36"}}) {
+    double speed = 0.0;
+    const double drop = incline_drop(mu, 0.3, speed);
+    const double expected = testing::interpolate(ref.column("t"), ref.column(column), 0.3);
+    std::printf("mu = %.2f: vertical drop at t = 0.3 s %.6f m, analytic %.6f m (%+.4f %%)\n", mu, drop, expected,
+                100 * (drop - expected) / expected);
+    EXPECT_NEAR(drop, expected, 0.01 * expected);
+  }
+}
+
+TEST(DryIncline, StaysPutWhenFrictionExceedsSlope) {
+  double speed = 0.0;
+  const double drop = incline_drop(1.2, 0.3, speed);
+  std::printf("mu = 1.2: speed after 0.3 s %.3e m/s, drop %.3e m\n", speed, drop);
+  EXPECT_LT(speed, 1e-4);
+}
+
+TEST(Restitution, ReboundOverApproachIsTheSetCoefficient) {
+  for (double e : {0.2, 0.5, 0.9}) {
+    auto sim = testing::load_simulation<2>("restitution", {fmt::format("dem.contacts[0].restitution={}", e)});
+    double approach = 0.0, rebound = 0.0;
+    bool in_contact = false, done = false;
+    double v_prev = 0.0;
+    testing::run_until(sim, 0.25, [&](const Simulation<2>& s) {
+      const double v = s.bodies()[0].state.velocity.y();
+      const bool touching = s.dem_stats()[0].contacts > 0;
+      if (!in_contact && touching && !done) {
+        approach = -v_prev;
+        in_contact = true;
+      } else if (in_contact && !touching) {
+        rebound = v;
+        in_contact = false;
+        done = true;
+      }
+      v_prev = v;
+    });
+    std::printf("e = %.1f: approach %.5f m/s, rebound %.5f m/s, ratio %.4f\n", e, approach, rebound, rebound / approach);
+    ASSERT_GT(approach, 0.5);
+    EXPECT_NEAR(rebound / approach, e, 0.03 * e);
+  }
+}
+
+// NUMERICS trap 2: a block placed on a floor (drawn touching it) starts at the contact distance
+// and stays at rest.
+TEST(RestingBlock, StaysAtRestOnTheFloor) {
+  auto sim = testing::load_simulation<2>(
+      "restitution", {"bodies[0].polygon=[[-0.05, 0.0], [0.05, 0.0], [0.05, 0.1], [-0.05, 0.1]]", "time.end=0.1"});
+  testing::run_until(sim, 0.1, [](const Simulation<2>&) {});
+  const double speed = sim.bodies()[0].state.velocity.norm();
+  std::printf("block on the floor: speed after 0.1 s %.3e m/s, overlap %.3e m\n", speed, sim.dem_stats()[0].max_overlap);
+  EXPECT_LT(speed, 1e-4);
+  EXPECT_LT(sim.dem_stats()[0].max_overlap, 1e-3 * sim.spec().mps.spacing + 20 * 9.81 / (11 * 7e8));
+}
+
+}  // namespace
+}  // namespace mpsdem
