@@ -36,3 +36,8 @@ if(VALIDATION_SOURCES)
   gtest_discover_tests(validation_tests PROPERTIES LABELS "heavy" ENVIRONMENT "OMP_NUM_THREADS=1"
     DISCOVERY_TIMEOUT 60)
 endif()
+
+# Restart: stopped (after N steps, SIGTERM, SIGKILL) and resumed runs equal the uninterrupted run.
+add_test(NAME cli.restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart.sh $<TARGET_FILE:mpsdem>
+  ${CMAKE_SOURCE_DIR}/cases/heinrich_subaerial/case.toml)
+set_tests_properties(cli.restart PROPERTIES LABELS "cli")

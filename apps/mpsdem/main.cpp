@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -61,6 +63,7 @@ void print_summary(const Scene<D>& scene) {
 
 template <int D>
 int run_dim(const toml::table& root, const std::string& command, const RunOptions& opt) {
+  // run and resume share everything but the run folder's preparation (RunOptions::resume).
   const CaseSpec<D> spec = read_case<D>(root);
   Scene<D> scene = build_scene(spec);
   if (command == "check") {
@@ -70,9 +73,17 @@ int run_dim(const toml::table& root, const std::string& command, const RunOption
   if (opt.progress) print_summary(scene);
   const RunResult r = run_case(std::move(scene), opt);
   if (!r.ok) {
-    fmt::print(stderr, "mpsdem: run stopped: {}\n  the last state is in {}/frames, details in {}/run.json\n",
-               r.fault, opt.out_dir.string(), opt.out_dir.string());
+    fmt::print(stderr,
+               "mpsdem: run stopped: {}\n  the last state is in {}/frames and {}/checkpoint_at_fault.bin, details "
+               "in {}/run.json\n",
+               r.fault, opt.out_dir.string(), opt.out_dir.string(), opt.out_dir.string());
     return 3;
+  }
+  if (r.interrupted) {
+    fmt::print(stderr, "mpsdem: {} at t = {:.6g} s (step {}) with a checkpoint; continue with: mpsdem resume {}\n",
+               r.signal ? fmt::format("stopped by signal {}", r.signal) : std::string("stopped as asked"), r.time,
+               r.steps, opt.out_dir.string());
+    return r.signal ? 128 + r.signal : 0;
   }
   fmt::print("done: {} steps to t = {:.6g} s in {:.1f} s of wall time; results in {}\n", r.steps, r.time,
              r.wall_seconds, opt.out_dir.string());
@@ -89,6 +100,7 @@ int main(int argc, char** argv) {
   std::string case_path, out_dir;
   std::vector<std::string> sets;
   int threads = 0;
+  std::size_t stop_after = 0;
   bool overwrite = false, quiet = false;
 
   auto* run = app.add_subcommand("run", "run a case into a run folder");
@@ -98,6 +110,13 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-j", threads, "OpenMP threads (default: all cores)");
   run->add_flag("--overwrite", overwrite, "replace the contents of a non-empty run folder");
   run->add_flag("--quiet,-q", quiet, "no summary or progress lines");
+  run->add_option("--stop-after", stop_after, "stop with a checkpoint after this many steps (resume later)");
+
+  auto* resume = app.add_subcommand("resume", "continue a run from the checkpoint in its run folder");
+  resume->add_option("dir", out_dir, "run folder written by `mpsdem run`")->required();
+  resume->add_option("--threads,-j", threads, "OpenMP threads (default: all cores)");
+  resume->add_flag("--quiet,-q", quiet, "no summary or progress lines");
+  resume->add_option("--stop-after", stop_after, "stop again with a checkpoint after this many steps");
 
   auto* check = app.add_subcommand("check", "validate a case and print its summary without running");
   check->add_option("case", case_path, "case file (TOML)")->required();
@@ -105,17 +124,29 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
-  const std::string command = run->parsed() ? "run" : "check";
+  const std::string command = run->parsed() ? "run" : resume->parsed() ? "resume" : "check";
 
   try {
+    RunOptions opt;
+    std::string resolved;
+    if (command == "resume") {
+      // The run folder's own case.toml is the case, exactly as the interrupted run resolved it.
+      case_path = (std::filesystem::path(out_dir) / "case.toml").string();
+      std::ifstream in(case_path, std::ios::binary);
+      if (!in) throw InputError(out_dir, "not a run folder (no case.toml)");
+      std::ostringstream text;
+      text << in.rdbuf();
+      resolved = text.str();
+      opt.resume = true;
+    }
     toml::table root = parse_case_file(case_path);
     apply_overrides(root, sets);
-    RunOptions opt;
     opt.out_dir = out_dir;
     opt.case_path = case_path;
-    opt.resolved_case = to_toml(root);
+    opt.resolved_case = command == "resume" ? resolved : to_toml(root);
     opt.overwrite = overwrite;
     opt.progress = !quiet;
+    opt.stop_after_steps = stop_after;
     const int dim = case_dimension(root);
     return dim == 2 ? run_dim<2>(root, command, opt) : run_dim<3>(root, command, opt);
   } catch (const InputError& e) {

@@ -16,6 +16,9 @@
 
 namespace mpsdem {
 
+class BinaryWriter;
+class BinaryReader;
+
 struct StepReport {
   double dt = 0.0;
   int dem_substeps = 0;
@@ -54,6 +57,13 @@ class Simulation {
   const std::vector<BodyLoads<D>>& body_loads() const { return loads_; }
   // Per body over the last step: most simultaneous contacts, deepest overlap [m].
   const std::vector<DemStats>& dem_stats() const { return dem_stats_; }
+  // The complete dynamic state, for checkpoints: time, step, particles, bodies, DEM contact
+  // histories, the coupling's relaxed loads and the neighbour list's build positions, so that a
+  // run resumed from it continues bitwise as the uninterrupted run (simulation_state.cpp).
+  void write_state(BinaryWriter& w) const;
+  // Throws InputError when the state does not belong to this case (other particle or body counts).
+  void read_state(BinaryReader& r);
+
   // Start-up warnings (for example a DEM step too long for the contact stiffness).
   const std::vector<std::string>& warnings() const { return warnings_; }
 

@@ -97,10 +97,6 @@ void PvdSeries::add(double time, const std::string& relative_file) {
   entries_.emplace_back(time, relative_file);
 }
 
-void PvdSeries::truncate_after(double time) {
-  while (!entries_.empty() && entries_.back().first > time) entries_.pop_back();
-}
-
 void PvdSeries::write() const {
   std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
   for (const auto& [t, f] : entries_) {

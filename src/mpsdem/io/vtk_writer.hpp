@@ -20,7 +20,7 @@ class PvdSeries {
   void add(double time, const std::string& relative_file);
   void write() const;  // atomic rewrite of the whole .pvd
   const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
-  void truncate_after(double time);  // on resume: forget frames later than the checkpoint
+  void assign(std::vector<std::pair<double, std::string>> entries) { entries_ = std::move(entries); }  // resume
 
  private:
   std::filesystem::path path_;

@@ -38,6 +38,14 @@ class NeighborSearch {
   double radius() const { return cutoff_ + skin_; }
   std::size_t builds() const { return builds_; }
 
+  // For checkpoints: the positions of the last build, and a rebuild at such positions (the list
+  // is a function of them alone, so a resumed run gets the very list the interrupted one had).
+  const std::vector<Vec<D>>& positions_at_build() const { return x_at_build_; }
+  void rebuild_at(const std::vector<Vec<D>>& x_at_build, std::size_t builds) {
+    build(x_at_build);
+    builds_ = builds;
+  }
+
   // Cell-sorted order of all particles from the last build (used to reorder for locality).
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 

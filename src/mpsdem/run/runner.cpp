@@ -4,8 +4,10 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +17,7 @@
 #include "mpsdem/io/csv_series.hpp"
 #include "mpsdem/io/vtk_writer.hpp"
 #include "mpsdem/probes/probes.hpp"
+#include "mpsdem/run/checkpoint.hpp"
 #include "mpsdem/version.hpp"
 
 namespace mpsdem {
@@ -31,12 +34,37 @@ void prepare_run_dir(const fs::path& dir, bool overwrite) {
         throw InputError("--out", dir.string() + " is not empty (pass --overwrite to replace it)");
       }
       for (const char* sub : {"frames", "probes", "bodies"}) fs::remove_all(dir / sub);
-      for (const char* f : {"run.json", "series.pvd", "case.toml"}) fs::remove(dir / f);
+      for (const char* f : {"run.json", "series.pvd", "case.toml", kCheckpointFile, "checkpoint_at_fault.bin"}) {
+        fs::remove(dir / f);
+      }
     }
   }
   fs::create_directories(dir / "frames");
   fs::create_directories(dir / "probes");
 }
+
+// SIGINT / SIGTERM only raise a flag; the time loop checkpoints and stops at the end of the step.
+std::atomic<int> g_stop_signal{0};
+extern "C" void on_stop_signal(int sig) { g_stop_signal.store(sig); }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal.store(0);
+    old_int_ = std::signal(SIGINT, on_stop_signal);
+    old_term_ = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
 
 std::string hms(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
@@ -138,6 +166,15 @@ class Outputs {
     probes_.flush();
     for (const auto& b : bodies_) b.flush();
   }
+  // Resume: the rows and frames up to the checkpoint time, as the interrupted run wrote them.
+  void resume(double time, const RunProgress& pr) {
+    probes_.load_existing(time);
+    for (auto& b : bodies_) b.load_existing(time);
+    frames_ = pr.frames;
+    pvd_.assign(pr.pvd);
+  }
+  std::size_t frames() const { return frames_; }
+  const std::vector<std::pair<double, std::string>>& pvd_entries() const { return pvd_.entries(); }
 
  private:
   const Simulation<D>& sim_;
@@ -152,8 +189,10 @@ class Outputs {
 
 template <int D>
 RunResult run_case(Scene<D> scene, const RunOptions& opt) {
-  prepare_run_dir(opt.out_dir, opt.overwrite);
-  write_file_atomic(opt.out_dir / "case.toml", opt.resolved_case);
+  if (!opt.resume) {
+    prepare_run_dir(opt.out_dir, opt.overwrite);
+    write_file_atomic(opt.out_dir / "case.toml", opt.resolved_case);
+  }
   const auto counts = scene.counts();
   const int layers = scene.dummy_layers;
 
@@ -167,51 +206,84 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   }
   Outputs<D> out(sim, opt.out_dir);
   RunResult result;
-  long long ppe_iterations = 0;
-  int ppe_max_iterations = 0;
-  double dt_min_seen = 1e300, dt_max_seen = 0.0;
-
+  RunProgress pr;
   const double frame_interval = spec.output.interval;
   const double probe_interval = spec.output.probe_interval;
-  std::size_t next_frame = 1;
-  double next_probe = probe_interval;
-  const bool tty = isatty(fileno(stderr));
-  double last_progress = 0.0;
-
-  {
+  pr.next_probe = probe_interval;
+  if (opt.resume) {
+    read_checkpoint(opt.out_dir / kCheckpointFile, sim, pr, opt.resolved_case);
+    // Temporary files of a run killed while writing (their complete versions are in place).
+    for (const auto& e : fs::recursive_directory_iterator(opt.out_dir)) {
+      if (e.is_regular_file() && e.path().extension() == ".tmp") fs::remove(e.path());
+    }
+    out.resume(sim.time(), pr);
+    ++pr.sessions;
+    if (opt.progress) {
+      fmt::print(stderr, "mpsdem: resuming {} at t = {:.6g} s, step {}\n", opt.out_dir.string(), sim.time(),
+                 sim.step_count());
+    }
+  } else {
     auto t = sim.timer().scope(Phase::Output);
     out.frame();
     out.sample();
   }
+  const double prior_wall = pr.wall_seconds;
+  const std::size_t first_step = sim.step_count();
+  const double first_time = sim.time();
+  auto save = [&](const fs::path& file) {
+    out.flush();  // the CSV rows on disk must reach the checkpoint's time
+    RunProgress now = pr;
+    now.frames = out.frames();
+    now.pvd = out.pvd_entries();
+    now.wall_seconds = prior_wall + wall();
+    write_checkpoint(file, sim, now, opt.resolved_case);
+  };
+  const StopSignals signals;
+  const bool tty = isatty(fileno(stderr));
+  double last_progress = 0.0, last_checkpoint = 0.0;
+
   try {
     while (!sim.finished()) {
       const double dt = sim.next_dt();
       const StepReport r = sim.advance(dt);
       sim.check_state();
-      ppe_iterations += r.fluid.solve.iterations;
-      ppe_max_iterations = std::max(ppe_max_iterations, r.fluid.solve.iterations);
-      dt_min_seen = std::min(dt_min_seen, dt);
-      dt_max_seen = std::max(dt_max_seen, dt);
+      pr.ppe_iterations += r.fluid.solve.iterations;
+      pr.ppe_max_iterations = std::max(pr.ppe_max_iterations, r.fluid.solve.iterations);
+      pr.dt_min_seen = std::min(pr.dt_min_seen, dt);
+      pr.dt_max_seen = std::max(pr.dt_max_seen, dt);
       const double t = sim.time();
       auto timer = sim.timer().scope(Phase::Output);
-      if (probe_interval <= 0.0 || t >= next_probe - 0.5 * dt) {
+      if (probe_interval <= 0.0 || t >= pr.next_probe - 0.5 * dt) {
         out.sample();
-        if (probe_interval > 0.0) next_probe += probe_interval;
+        if (probe_interval > 0.0) pr.next_probe += probe_interval;
       }
-      if (t >= next_frame * frame_interval - 0.5 * dt || sim.finished()) {
+      if (t >= pr.next_frame * frame_interval - 0.5 * dt || sim.finished()) {
         out.frame();
         out.flush();
-        while (next_frame * frame_interval <= t + 0.5 * dt) ++next_frame;
+        while (pr.next_frame * frame_interval <= t + 0.5 * dt) ++pr.next_frame;
       }
       const double w = wall();
+      const auto& ck = spec.checkpoint;
+      const int sig = g_stop_signal.load();
+      const bool stop = sig != 0 || (opt.stop_after_steps > 0 && sim.step_count() - first_step >= opt.stop_after_steps);
+      if (!sim.finished() && (stop || (ck.every_steps > 0 && sim.step_count() % ck.every_steps == 0) ||
+                              (ck.every_minutes > 0.0 && w - last_checkpoint >= 60.0 * ck.every_minutes))) {
+        save(opt.out_dir / kCheckpointFile);
+        last_checkpoint = w;
+      }
       if (opt.progress && (w - last_progress > (tty ? 1.0 : 10.0) || sim.finished())) {
         last_progress = w;
-        const double rate = sim.step_count() / std::max(w, 1e-9);
-        const double eta = (spec.time.end - t) / std::max(t, 1e-300) * w;
+        const double rate = (sim.step_count() - first_step) / std::max(w, 1e-9);
+        const double eta = (spec.time.end - t) / std::max(t - first_time, 1e-300) * w;
         fmt::print(stderr, "{}t = {:.4f} / {:.4f} s | step {} | {:.1f} steps/s | dt {:.2e} s | PPE {} it | "
                    "left {}{}",
                    tty ? "\r" : "", t, spec.time.end, sim.step_count(), rate, dt, r.fluid.solve.iterations,
                    hms(eta), tty ? "   " : "\n");
+      }
+      if (stop && !sim.finished()) {
+        result.interrupted = true;
+        result.signal = sig;
+        break;
       }
     }
     if (opt.progress && tty) fmt::print(stderr, "\n");
@@ -221,6 +293,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
     if (opt.progress && tty) fmt::print(stderr, "\n");
     try {
       out.frame();  // the state that failed, for inspection
+      save(opt.out_dir / "checkpoint_at_fault.bin");
     } catch (const std::exception&) {
     }
   }
@@ -228,12 +301,14 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
 
   result.steps = sim.step_count();
   result.time = sim.time();
-  result.wall_seconds = wall();
+  result.wall_seconds = prior_wall + wall();
 
   nlohmann::json j;
   j["program"] = {{"name", "mpsdem"}, {"version", kVersion}, {"git", kGitDescribe}};
   j["case"] = {{"name", spec.name}, {"file", opt.case_path}, {"dimension", D}};
-  j["status"] = result.ok ? "completed" : "failed";
+  j["status"] = !result.ok ? "failed" : result.interrupted ? "interrupted" : "completed";
+  if (result.interrupted) j["resume"] = "mpsdem resume " + opt.out_dir.string();
+  j["sessions"] = pr.sessions;
   if (!result.ok) j["fault"] = result.fault;
   j["particles"] = {{"fluid", counts.fluid}, {"wall", counts.wall}, {"dummy", counts.dummy},
                     {"total", counts.total()}, {"fluid_at_end", sim.particles().fluid_count()},
@@ -248,11 +323,12 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
               {"lambda_m2", m.laplacian_constants.lambda}, {"f0", m.density_constants.f0},
               {"gamma", m.gamma}};
   j["solver"] = {{"name", m.pressure_solver}, {"tolerance", m.solver_tolerance},
-                 {"iterations_total", ppe_iterations},
-                 {"iterations_mean", result.steps ? double(ppe_iterations) / double(result.steps) : 0.0},
-                 {"iterations_max", ppe_max_iterations}};
-  j["time_step"] = {{"adaptive", spec.time.adaptive}, {"min_s", result.steps ? dt_min_seen : 0.0},
-                    {"max_s", dt_max_seen}};
+                 {"amg_reuse", m.amg_reuse},
+                 {"iterations_total", pr.ppe_iterations},
+                 {"iterations_mean", result.steps ? double(pr.ppe_iterations) / double(result.steps) : 0.0},
+                 {"iterations_max", pr.ppe_max_iterations}};
+  j["time_step"] = {{"adaptive", spec.time.adaptive}, {"min_s", result.steps ? pr.dt_min_seen : 0.0},
+                    {"max_s", pr.dt_max_seen}};
   j["neighbor_builds"] = sim.neighbors().builds();
   j["warnings"] = sim.warnings();
   nlohmann::json bodies = nlohmann::json::array();

@@ -97,6 +97,12 @@ struct OutputSpec {
   bool vtk = true;
 };
 
+// Checkpoints (run/checkpoint.hpp): the complete state, rewritten in place, so a run can resume.
+struct CheckpointSpec {
+  std::size_t every_steps = 0;  // every so many steps; 0 = not by step count
+  double every_minutes = 30.0;  // and every so many minutes of wall time; 0 = not by wall time
+};
+
 template <int D>
 struct CaseSpec {
   std::string name;
@@ -104,6 +110,7 @@ struct CaseSpec {
   MpsParameters<D> mps;
   TimeSpec time;
   OutputSpec output;
+  CheckpointSpec checkpoint;
   double fluid_clearance = 0.5;       // fluid lattice nodes closer than this (in l0) to a solid are dropped
   Vec<D> lattice_origin = Vec<D>::Zero();  // set to (l0/2, ...) by the reader unless given
   double neighbor_skin = 0.2;         // Verlet skin, in l0

@@ -200,6 +200,15 @@ void read_output(TomlReader& t, OutputSpec& o, double end) {
   t.finish();
 }
 
+void read_checkpoint(TomlReader& t, CheckpointSpec& c) {
+  const auto steps = t.integer("every_steps", 0);
+  if (steps < 0) t.fail("every_steps", "must be >= 0 (0: not by step count)");
+  c.every_steps = static_cast<std::size_t>(steps);
+  c.every_minutes = t.number("every_minutes", 30.0);
+  if (c.every_minutes < 0.0) t.fail("every_minutes", "must be >= 0 (0: not by wall time)");
+  t.finish();
+}
+
 // `material` and `dem_segments` of a wall or body with `segments` straight parts.
 void read_dem_surface(TomlReader& t, int segments, std::string& material, std::vector<int>& chosen) {
   material = t.string("material", "");
@@ -549,6 +558,7 @@ CaseSpec<D> read_case(const toml::table& root) {
     TomlReader t = top.table("output");
     read_output(t, c.output, c.time.end);
   }
+  if (auto ck = top.optional_table("checkpoint")) read_checkpoint(*ck, c.checkpoint);
   c.mps.finalize();
   std::set<std::string> wall_names, region_names, probe_names;
   auto walls = top.tables("walls");
