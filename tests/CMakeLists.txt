@@ -41,3 +41,12 @@ endif()
 add_test(NAME cli.restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart.sh $<TARGET_FILE:mpsdem>
   ${CMAKE_SOURCE_DIR}/cases/heinrich_subaerial/case.toml)
 set_tests_properties(cli.restart PROPERTIES LABELS "cli")
+
+# The validation metrics (tools/mpsdem_metrics.py) on synthetic curves with known answers.
+add_test(NAME python.metrics COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_metrics.py)
+set_tests_properties(python.metrics PROPERTIES LABELS "unit")
+
+# Numerical faults (PPE not converging, a step below dt_min, a particle leaving the domain, a body
+# through a wall) stop with their message, exit status 3, a last frame and a checkpoint.
+add_test(NAME cli.faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_faults.sh $<TARGET_FILE:mpsdem>)
+set_tests_properties(cli.faults PROPERTIES LABELS "cli")

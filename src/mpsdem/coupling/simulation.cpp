@@ -192,6 +192,23 @@ StepReport Simulation<D>::advance(double dt) {
 }
 
 template <int D>
+std::size_t Simulation<D>::remove_escaped_fluid() {
+  if (!scene_.spec.remove_escaped_fluid) return 0;
+  auto& ps = scene_.particles;
+  std::vector<std::uint8_t> keep(ps.size(), 1);
+  std::size_t gone = 0;
+  for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+    if ((ps.x[i].array() < domain_lo_.array()).any() || (ps.x[i].array() > domain_hi_.array()).any()) {
+      keep[i] = 0;
+      ++gone;
+    }
+  }
+  if (gone > 0) ps.compact(keep);  // the neighbour search rebuilds on the size change
+  removed_fluid_ += gone;
+  return gone;
+}
+
+template <int D>
 void Simulation<D>::check_state() const {
   const auto& ps = scene_.particles;
   const std::size_t n = ps.size();
@@ -206,9 +223,20 @@ void Simulation<D>::check_state() const {
                                       "pressure {})",
                                       bad, fmt::join(ps.x[bad], ", "), fmt::join(ps.v[bad], ", "), ps.p[bad]));
   }
-  for (const auto& b : scene_.bodies) {
+  const double overlap_limit = scene_.spec.dem.overlap_limit * scene_.spec.dem.radius * scene_.spec.mps.spacing;
+  for (std::size_t k = 0; k < scene_.bodies.size(); ++k) {
+    const auto& b = scene_.bodies[k];
     if (!b.state.position.allFinite() || !b.state.velocity.allFinite()) {
       throw SimulationFault("not_finite", fmt::format("non-finite state of body '{}'", b.name));
+    }
+    if (dem_stats_[k].max_overlap > overlap_limit) {
+      throw SimulationFault(
+          "body_through_wall",
+          fmt::format("body '{}' (centre of mass at ({})) overlaps a wall or body by {:.3e} m, more than "
+                      "dem.overlap_limit = {} DEM radii ({:.3e} m): it is passing through (contact too soft "
+                      "or DEM step too long)",
+                      b.name, fmt::join(b.state.position, ", "), dem_stats_[k].max_overlap,
+                      scene_.spec.dem.overlap_limit, overlap_limit));
     }
   }
   std::size_t out = n;

@@ -35,8 +35,13 @@ class Simulation {
   double next_dt() const;
   StepReport advance(double dt);
 
-  // Throws SimulationFault on NaN/inf, or a fluid particle outside the domain box.
+  // Throws SimulationFault on NaN/inf, a fluid particle outside the domain box, or a body passing
+  // through a wall (DEM overlap beyond dem.overlap_limit).
   void check_state() const;
+  // With numerics.remove_escaped_fluid: removes the fluid particles outside the domain box (they
+  // left through an open side) and returns how many; otherwise 0. Call before check_state.
+  std::size_t remove_escaped_fluid();
+  std::size_t removed_fluid() const { return removed_fluid_; }
 
   double time() const { return time_; }
   std::size_t step_count() const { return step_; }
@@ -82,6 +87,7 @@ class Simulation {
   bool first_body_step_ = true;
   std::vector<DemStats> dem_stats_;
   std::vector<std::string> warnings_;
+  std::size_t removed_fluid_ = 0;
 };
 
 }  // namespace mpsdem

@@ -87,6 +87,7 @@ void Simulation<D>::write_state(BinaryWriter& w) const {
   w.put<std::uint64_t>(relaxed_fluid_.size());
   for (const auto& x : relaxed_fluid_) put_wrench(w, x);
   w.put<std::uint8_t>(first_body_step_ ? 1 : 0);
+  w.put<std::uint64_t>(removed_fluid_);
   // DEM histories, in key order (the map's own order is not reproducible).
   std::vector<std::uint64_t> keys;
   for (const auto& kv : scene_.dem.history()) keys.push_back(kv.first);
@@ -105,7 +106,19 @@ void Simulation<D>::read_state(BinaryReader& r) {
   step_ = r.get<std::uint64_t>();
   auto& ps = scene_.particles;
   if (r.get<std::uint64_t>() != ps.fluid_begin) r.fail("its solid particles differ from the case's");
-  read_same_size(r, ps.x, "the particle list");
+  // Fluid particles may have been removed (numerics.remove_escaped_fluid): the saved count rules.
+  const std::size_t case_size = ps.size();
+  r.get_vector(ps.x);
+  if (ps.x.size() > case_size || ps.x.size() < ps.fluid_begin) r.fail("a particle count the case cannot have");
+  for (auto* v : {&ps.v, &ps.normal}) v->resize(ps.x.size());
+  ps.p.resize(ps.x.size());
+  ps.n.resize(ps.x.size());
+  ps.kind.resize(ps.x.size());
+  ps.body.resize(ps.x.size());
+  ps.mirror.resize(ps.x.size());
+  ps.surface.resize(ps.x.size());
+  ps.dem.resize(ps.x.size());
+  ps.film.resize(ps.x.size());
   read_same_size(r, ps.v, "velocity");
   read_same_size(r, ps.p, "pressure");
   read_same_size(r, ps.n, "number density");
@@ -136,6 +149,7 @@ void Simulation<D>::read_state(BinaryReader& r) {
   relaxed_fluid_.resize(nr);
   for (auto& x : relaxed_fluid_) x = get_wrench<D>(r);
   first_body_step_ = r.get<std::uint8_t>() != 0;
+  removed_fluid_ = r.get<std::uint64_t>();
   std::vector<std::uint64_t> keys;
   std::vector<Vec<D>> springs;
   r.get_vector(keys);

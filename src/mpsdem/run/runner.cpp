@@ -241,11 +241,15 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   const StopSignals signals;
   const bool tty = isatty(fileno(stderr));
   double last_progress = 0.0, last_checkpoint = 0.0;
+  bool stepping = false;
 
   try {
     while (!sim.finished()) {
+      stepping = true;
       const double dt = sim.next_dt();
       const StepReport r = sim.advance(dt);
+      stepping = false;
+      sim.remove_escaped_fluid();
       sim.check_state();
       pr.ppe_iterations += r.fluid.solve.iterations;
       pr.ppe_max_iterations = std::max(pr.ppe_max_iterations, r.fluid.solve.iterations);
@@ -289,7 +293,10 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
     if (opt.progress && tty) fmt::print(stderr, "\n");
   } catch (const SimulationFault& f) {
     result.ok = false;
-    result.fault = fmt::format("{} at step {}, t = {:.6g} s: {}", f.kind(), sim.step_count(), sim.time(), f.what());
+    // A fault inside a step (the PPE) comes before the step count moves on; a state check after it.
+    const bool within_step = stepping;
+    result.fault = fmt::format("{} {} step {} (t = {:.6g} s): {}", f.kind(), within_step ? "in" : "after",
+                               sim.step_count() + (within_step ? 1 : 0), sim.time(), f.what());
     if (opt.progress && tty) fmt::print(stderr, "\n");
     try {
       out.frame();  // the state that failed, for inspection
@@ -312,6 +319,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   if (!result.ok) j["fault"] = result.fault;
   j["particles"] = {{"fluid", counts.fluid}, {"wall", counts.wall}, {"dummy", counts.dummy},
                     {"total", counts.total()}, {"fluid_at_end", sim.particles().fluid_count()},
+                    {"fluid_removed", sim.removed_fluid()},
                     {"dummy_layers", layers}};
   j["steps"] = result.steps;
   j["simulated_time_s"] = result.time;

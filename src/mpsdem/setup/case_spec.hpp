@@ -56,6 +56,7 @@ struct DemSpec {
   double dt = 1.0e-6;                 // DEM sub-step [s]
   double radius = 0.5;                // DEM particle radius, in l0
   bool separate_initial_overlap = true;
+  double overlap_limit = 1.0;         // a body overlapping deeper than this (in DEM radii) stops the run
   std::vector<DemContactSpec> contacts;
 };
 
@@ -114,6 +115,7 @@ struct CaseSpec {
   double fluid_clearance = 0.5;       // fluid lattice nodes closer than this (in l0) to a solid are dropped
   Vec<D> lattice_origin = Vec<D>::Zero();  // set to (l0/2, ...) by the reader unless given
   double neighbor_skin = 0.2;         // Verlet skin, in l0
+  bool remove_escaped_fluid = false;  // fluid leaving the domain box is removed and counted, not a fault
   double max_particles = 5.0e7;       // refuse bigger cases before allocating
   std::vector<WallSpec<D>> walls;
   std::vector<FluidRegionSpec<D>> fluid_regions;

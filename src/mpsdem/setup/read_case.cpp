@@ -155,6 +155,7 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
     t.fail("neighbor_skin", fmt::format("must be in [0, 2] particle spacings (got {})", c.neighbor_skin));
   }
   c.max_particles = t.positive("max_particles", 5.0e7);
+  c.remove_escaped_fluid = t.boolean("remove_escaped_fluid", false);
   if (auto fs = t.optional_table("free_surface")) {
     m.surface_density = fs->number("density_ratio", 0.80);
     m.surface_check = fs->number("check_ratio", 0.97);
@@ -404,6 +405,7 @@ void read_dem(TomlReader& t, DemSpec& s, double fluid_dt) {
   s.radius = t.positive("radius", 0.5);
   if (s.radius > 2.0) t.fail("radius", fmt::format("must be <= 2 particle spacings (got {})", s.radius));
   s.separate_initial_overlap = t.boolean("separate_initial_overlap", true);
+  s.overlap_limit = t.positive("overlap_limit", 1.0);
   auto contacts = t.tables("contacts");
   std::set<std::pair<std::string, std::string>> seen;
   for (auto& c : contacts) {

@@ -1,0 +1,75 @@
+"""Unit tests of tools/mpsdem_metrics.py on synthetic curves with known answers."""
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
+from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak, slide_model, surface_rms  # noqa: E402
+
+
+class CurveErrors(unittest.TestCase):
+    def test_identical_curves_have_zero_error(self):
+        t = np.linspace(0, 1, 101)
+        e = curve_errors(t, 1 + t ** 2, t[::10], 1 + t[::10] ** 2)
+        self.assertAlmostEqual(e["rms"], 0.0, places=12)
+        self.assertAlmostEqual(e["max"], 0.0, places=12)
+
+    def test_constant_relative_offset(self):
+        t = np.linspace(0, 2, 201)
+        ref_t = np.array([0.5, 1.0, 1.5])
+        e = curve_errors(t, 1.1 * (1 + t), ref_t, 1 + ref_t, instants=(1.0,))
+        self.assertAlmostEqual(e["rms"], 0.1, places=9)
+        self.assertAlmostEqual(e["max"], 0.1, places=9)
+        self.assertAlmostEqual(e["at"][1.0], 0.1, places=9)
+
+    def test_window_and_absolute(self):
+        t = np.linspace(0, 3, 301)
+        y = np.where(t < 2, t, t + 1)  # off by one only after t = 2
+        e = curve_errors(t, y, np.array([0.5, 1.0, 2.5]), np.array([0.5, 1.0, 2.5]), window=(0, 1.5), relative=False)
+        self.assertEqual(e["n"], 2)
+        self.assertAlmostEqual(e["max"], 0.0, places=12)
+        e = curve_errors(t, y, np.array([0.5, 1.0, 2.5]), np.array([0.5, 1.0, 2.5]), relative=False)
+        self.assertAlmostEqual(e["max"], 1.0, places=9)
+        self.assertAlmostEqual(e["t_max"], 2.5)
+        self.assertAlmostEqual(e["rms"], np.sqrt(1 / 3), places=9)
+
+
+class Events(unittest.TestCase):
+    def test_first_crossing_interpolates(self):
+        self.assertAlmostEqual(first_crossing([0, 1, 2], [0, 0, 2], 1.0), 1.5)
+        self.assertTrue(np.isnan(first_crossing([0, 1], [0, 0.5], 1.0)))
+
+    def test_peak(self):
+        t = np.linspace(0, 1, 1001)
+        y = np.exp(-((t - 0.3) / 0.05) ** 2) + 0.5 * np.exp(-((t - 0.8) / 0.05) ** 2)
+        v, tp = peak(t, y)
+        self.assertAlmostEqual(v, 1.0, places=6)
+        self.assertAlmostEqual(tp, 0.3, places=6)
+        v, tp = peak(t, y, window=(0.6, 1.0))
+        self.assertAlmostEqual(tp, 0.8, places=6)
+
+    def test_surface_rms(self):
+        x = np.linspace(0, 4, 81)
+        self.assertAlmostEqual(surface_rms(x, 1 + 0.02 + 0 * x, x, 1 + 0 * x), 0.02, places=12)
+
+
+class SlideModel(unittest.TestCase):
+    def test_no_drag_is_constant_acceleration(self):
+        t = np.linspace(0, 0.5, 11)
+        s = slide_model(t, cm=1.0, cd=0.0, rho_s=2000, rho_w=1000, theta=np.pi / 4, mu=0.27, volume=0.125, frontal=0.35)
+        a = 9.81 * 1000 / 3000 * (np.sin(np.pi / 4) - 0.27 * np.cos(np.pi / 4))
+        np.testing.assert_allclose(s, 0.5 * a * t ** 2, rtol=2e-3, atol=1e-6)
+
+    def test_fit_recovers_the_coefficients(self):
+        t = np.linspace(0, 1.0, 41)
+        s = slide_model(t, 0.8, 1.5, 2000, 1000, np.pi / 4, 0.27, 0.125, 0.35)
+        cm, cd, r = fit_slide_model(t, s, 2000, 1000, np.pi / 4, 0.27, 0.125, 0.35)
+        self.assertAlmostEqual(cm, 0.8, delta=0.05)
+        self.assertAlmostEqual(cd, 1.5, delta=0.1)
+        self.assertLess(r, 1e-3)
+
+
+if __name__ == "__main__":
+    unittest.main()

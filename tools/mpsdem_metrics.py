@@ -1,0 +1,106 @@
+"""Error metrics for validation (unit-tested in tests/python/test_metrics.py), and the classical
+rigid-slide equation of motion fitted to a simulated slide.
+
+    from mpsdem_metrics import curve_errors, first_crossing, peak, surface_rms, fit_slide_model
+"""
+import numpy as np
+
+
+def curve_errors(t_sim, y_sim, t_ref, y_ref, window=None, instants=(), relative=True):
+    """Simulated curve against reference points, the simulation interpolated at the reference
+    times. window: (t0, t1) of the compared reference points (default: those inside the simulated
+    span). relative: errors divided by |y_ref| point by point (else absolute).
+    Returns dict: rms, max, t_max (where the largest error is), n (points compared) and
+    at = {t: signed error} for each named instant."""
+    t_sim, y_sim, t_ref, y_ref = map(np.asarray, (t_sim, y_sim, t_ref, y_ref))
+    lo, hi = (t_sim.min(), t_sim.max()) if window is None else window
+    m = (t_ref >= lo) & (t_ref <= hi) & (t_ref >= t_sim.min()) & (t_ref <= t_sim.max())
+    if relative:
+        m &= y_ref != 0
+    if not m.any():
+        raise ValueError("no reference point inside the compared window")
+    y = np.interp(t_ref[m], t_sim, y_sim)
+    err = y - y_ref[m]
+    if relative:
+        err = err / np.abs(y_ref[m])
+    k = int(np.argmax(np.abs(err)))
+    at = {}
+    for t in instants:
+        ys, yr = np.interp(t, t_sim, y_sim), np.interp(t, t_ref, y_ref)
+        at[t] = (ys - yr) / abs(yr) if relative else ys - yr
+    return {"rms": float(np.sqrt(np.mean(err ** 2))), "max": float(np.abs(err[k])), "t_max": float(t_ref[m][k]),
+            "n": int(m.sum()), "at": at}
+
+
+def first_crossing(t, y, level):
+    """First time y reaches level (linear interpolation between samples); NaN if never."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    above = np.nonzero(y >= level)[0]
+    if len(above) == 0:
+        return float("nan")
+    k = above[0]
+    if k == 0:
+        return float(t[0])
+    return float(t[k - 1] + (level - y[k - 1]) * (t[k] - t[k - 1]) / (y[k] - y[k - 1]))
+
+
+def peak(t, y, window=None):
+    """(largest value, its time) of y, optionally inside window (t0, t1)."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    m = np.ones(len(t), bool) if window is None else (t >= window[0]) & (t <= window[1])
+    k = int(np.argmax(np.where(m, y, -np.inf)))
+    return float(y[k]), float(t[k])
+
+
+def surface_rms(x_sim, eta_sim, x_ref, eta_ref):
+    """RMS over x of the simulated free-surface elevation against a reference profile, both on
+    their own x; compared where both exist (NaN gaps in the simulation are skipped)."""
+    x_sim, eta_sim, x_ref, eta_ref = map(lambda a: np.asarray(a, float), (x_sim, eta_sim, x_ref, eta_ref))
+    ok = np.isfinite(eta_sim)
+    x_sim, eta_sim = x_sim[ok], eta_sim[ok]
+    m = (x_ref >= x_sim.min()) & (x_ref <= x_sim.max())
+    d = np.interp(x_ref[m], x_sim, eta_sim) - eta_ref[m]
+    return float(np.sqrt(np.mean(d ** 2)))
+
+
+def slide_model(t, cm, cd, rho_s, rho_w, theta, mu, volume, frontal, length_max=np.inf):
+    """Distance along the slope s(t) of the classical rigid-slide equation (Watts 1998; Grilli &
+    Watts 2005), per metre of width in 2D:
+        (rho_s + cm rho_w) V s'' = (rho_s - rho_w) V g (sin theta - mu cos theta) - 1/2 rho_w cd A s'^2
+    from rest, with A the frontal extent; the slide stops at length_max (the toe)."""
+    g = 9.81
+    t = np.asarray(t, float)
+    m = (rho_s + cm * rho_w) * volume
+    f = (rho_s - rho_w) * volume * g * (np.sin(theta) - mu * np.cos(theta))
+    c = 0.5 * rho_w * cd * frontal
+    s, v, out = 0.0, 0.0, np.zeros_like(t)
+    dt = 1e-4
+    clock = 0.0
+    for k, tk in enumerate(t):
+        while clock < tk - 1e-12:
+            h = min(dt, tk - clock)
+            a = (f - c * v * abs(v)) / m
+            v = max(0.0, v + h * a)  # semi-implicit Euler: v first, then s
+            s = min(length_max, s + h * v)
+            clock += h
+        out[k] = s
+    return out
+
+
+def fit_slide_model(t, s, rho_s, rho_w, theta, mu, volume, frontal, length_max=np.inf,
+                    cm_range=(0.0, 3.0), cd_range=(0.0, 4.0)):
+    """Least-squares (cm, cd) of slide_model against a simulated s(t), on a grid refined twice.
+    Returns (cm, cd, rms misfit [m])."""
+    t, s = np.asarray(t, float), np.asarray(s, float)
+    best = None
+    (c0, c1), (d0, d1) = cm_range, cd_range
+    for _ in range(3):
+        for cm in np.linspace(c0, c1, 13):
+            for cd in np.linspace(d0, d1, 13):
+                r = np.sqrt(np.mean((slide_model(t, cm, cd, rho_s, rho_w, theta, mu, volume, frontal, length_max) - s) ** 2))
+                if best is None or r < best[2]:
+                    best = (cm, cd, r)
+        wc, wd = (c1 - c0) / 6, (d1 - d0) / 6
+        c0, c1 = max(0.0, best[0] - wc), best[0] + wc
+        d0, d1 = max(0.0, best[1] - wd), best[1] + wd
+    return float(best[0]), float(best[1]), float(best[2])

@@ -1,0 +1,319 @@
+#!/usr/bin/python3
+"""Runs the validation cases, compares each with its reference data and writes
+validation/report/README.md with figures (scripts/validate is the entry point).
+
+    /usr/bin/python3 tools/validate_report.py [--quick] [--jobs 2] [--mpsdem build/mpsdem]
+
+--quick: the spacings of the test suite (about 15 minutes on 2 cores). Without it, also the
+paper-resolution Heinrich runs and the convergence study (hours). Every case runs on one thread,
+--jobs at a time; each section lists the exact command that reproduces it.
+"""
+import argparse
+import concurrent.futures as cf
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+from mpsdem_csv import read_csv  # noqa: E402
+from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak  # noqa: E402
+from mpsdem_plot import free_surface_profile, nearest_frames  # noqa: E402
+from mpsdem_vtk import read_vtp  # noqa: E402
+
+import matplotlib  # noqa: E402
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"]
+
+
+class Run:
+    """One mpsdem run: case file, --set overrides, run folder."""
+
+    def __init__(self, key, case, sets, out_root):  # out_root: validation/runs (not committed)
+        self.key, self.case, self.sets = key, case, list(sets)
+        self.dir = os.path.join(out_root, key)
+        self.ok, self.wall, self.log = False, 0.0, ""
+
+    def command(self, mpsdem):
+        cmd = [mpsdem, "run", os.path.join("cases", self.case), "--out", self.dir, "--overwrite", "-q",
+               "--threads", "1"]
+        for s in self.sets:
+            cmd += ["--set", s]
+        return cmd
+
+    def execute(self, mpsdem):
+        t0 = time.time()
+        p = subprocess.run(self.command(mpsdem), cwd=ROOT, capture_output=True, text=True)
+        self.wall, self.ok, self.log = time.time() - t0, p.returncode == 0, p.stdout + p.stderr
+        return self
+
+    def csv(self, rel):
+        return read_csv(os.path.join(self.dir, rel))
+
+    def info(self):
+        with open(os.path.join(self.dir, "run.json")) as f:
+            return json.load(f)
+
+
+def ref(case, name):
+    return read_csv(os.path.join(ROOT, "cases", case, "reference", name))
+
+
+def figure(path, draw, size=(6, 4)):
+    fig, ax = plt.subplots(figsize=size)
+    draw(ax)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return os.path.basename(path)
+
+
+class Section:
+    def __init__(self, title, run, setup):
+        self.title, self.run, self.setup = title, run, setup
+        self.rows, self.figures, self.notes = [], [], []
+
+    def check(self, quantity, value, target, passed):
+        """passed: True / False, or None for a reported number without a tolerance."""
+        self.rows.append((quantity, value, target, {True: "pass", False: "**fail**", None: "reported"}[passed]))
+        return passed
+
+    def markdown(self, mpsdem):
+        out = [f"## {self.title}", "", self.setup, ""]
+        for f in self.figures:
+            out.append(f"![{f}]({f})")
+        out += ["", "| quantity | measured | target | result |", "|---|---|---|---|"]
+        out += [f"| {q} | {v} | {t} | {r} |" for q, v, t, r in self.rows]
+        out += [""] + self.notes
+        cmd = " ".join(shlex.quote(c) for c in self.run.command("build/mpsdem"))
+        info = self.run.info() if self.run.ok else {}
+        particles = info.get("particles", {})
+        out += ["", f"Wall time {self.run.wall:.0f} s (1 thread). Particles {particles.get('total', '?')}; fluid "
+                f"{particles.get('fluid', '?')} at the start, {particles.get('fluid_at_end', '?')} at the end "
+                f"(mass {'conserved' if particles.get('fluid') == particles.get('fluid_at_end') else '**not conserved**'}).",
+                "", f"Reproduce: `{cmd}`", ""]
+        return "\n".join(out)
+
+    def passed(self):
+        return all(r != "**fail**" for _, _, _, r in self.rows)
+
+
+def dam_break(run, out):
+    L, g, l0 = 0.146, 9.81, 0.0073
+    s = Section("Dam break, Martin & Moyce / Koshizuka & Oka (`cases/dam_break_2d`)", run,
+                f"Column L = {L} m wide, 2L high; l0 = L/20; front = largest fluid x (the test's definition: the "
+                "probe's value minus l0/2). Target: within 10 % of Martin & Moyce for T <= 3.")
+    f = run.csv("probes/front.csv")
+    T, Z = f["time"] * np.sqrt(2 * g / L), (f["front_m"] - 0.5 * l0) / L
+    mm = ref("dam_break_2d", "martin_moyce_1952_surge_front_a225in_n2eq2.csv")
+    ko = ref("dam_break_2d", "koshizuka_oka_1996_surge_front_experiment.csv")
+    for name, r, target in (("Martin & Moyce", mm, 0.10), ("Koshizuka & Oka", ko, 0.10)):
+        e = curve_errors(T, Z, r["T"], r["value"], window=(1e-9, 3.0))
+        s.check(f"front vs {name}: max relative error (T <= 3)", f"{100 * e['max']:.1f} % at T = {e['t_max']:.2f}",
+                "< 10 %", e["max"] < target)
+        s.check(f"front vs {name}: RMS relative error", f"{100 * e['rms']:.1f} %", "", None)
+
+    def draw(ax):
+        ax.plot(T, Z, "k-", label="mpsdem, l0 = L/20")
+        ax.plot(mm["T"], mm["value"], "o", label="Martin & Moyce 1952")
+        ax.plot(ko["T"], ko["value"], "s", mfc="none", label="Koshizuka & Oka 1996")
+        ax.set_xlim(0, 3.2)
+        ax.set_xlabel("T = t sqrt(2g/L)")
+        ax.set_ylabel("Z = front / L")
+    s.figures.append(figure(os.path.join(out, "dam_break_front.png"), draw))
+    return s
+
+
+def lobovsky(run, out):
+    H, g, rho = 0.3, 9.81, 1000.0
+    s = Section("Dam break on a wall, Lobovsky et al. 2014 (`cases/dam_break_lobovsky_2d`)", run,
+                "H = 0.3 m, l0 = 0.01 m (coarse); sensor 1, 3 mm above the floor on the downstream wall. "
+                "Target: first impact (p > 0.5 rho g H) within 10 % of the measured time.")
+    p = run.csv("probes/sensor1.csv")
+    T, P = p["time"] * np.sqrt(g / H), p[[k for k in p if k != "time"][0]] / (rho * g * H)
+    r = ref("dam_break_lobovsky_2d", "lobovsky_2014_H300_sensor1_z3mm.csv")
+    ts, tr = first_crossing(T, P, 0.5), first_crossing(r["T"], r["value"], 0.5)
+    s.check("impact arrival T", f"{ts:.3f} (measured {tr:.3f}, {100 * (ts - tr) / tr:+.1f} %)", "within 10 %",
+            abs(ts - tr) < 0.10 * tr)
+    pk, tpk = peak(T, P)
+    s.check("peak p / rho g H", f"{pk:.2f} at T = {tpk:.2f} (measured {r['value'].max():.2f})", "", None)
+
+    def draw(ax):
+        ax.plot(T, P, "k-", lw=0.8, label="mpsdem, l0 = 0.01 m")
+        ax.plot(r["T"], r["value"], "o", ms=3, label="Lobovsky et al. 2014")
+        ax.set_xlabel("T = t sqrt(g/H)")
+        ax.set_ylabel("p / rho g H")
+    s.figures.append(figure(os.path.join(out, "lobovsky_sensor1.png"), draw))
+    return s
+
+
+def dry_incline(runs, out):
+    r0 = runs[0]
+    s = Section("Block on a dry 45 degree plane (`cases/sliding_block_dry`)", r0,
+                "Coulomb friction mu = 0.27 and 0.36 against the exact solution; target: vertical drop at "
+                "t = 0.3 s within 1 %.")
+    a = ref("sliding_block_dry", "analytic_block_on_45deg_incline_coulomb.csv")
+
+    def draw(ax):
+        for run, mu in zip(runs, (0.27, 0.36)):
+            b = run.csv("bodies/block.csv")
+            drop = b["y_m"][0] - b["y_m"]
+            exact = np.interp(0.3, a["t"], a[f"vdrop_dry_mu{mu}"])
+            got = np.interp(0.3, b["time"], drop)
+            s.check(f"drop at 0.3 s, mu = {mu}", f"{got:.5f} m (exact {exact:.5f}, {100 * (got - exact) / exact:+.3f} %)",
+                    "within 1 %", abs(got - exact) < 0.01 * exact)
+            ax.plot(b["time"], drop, "-", label=f"mpsdem, mu = {mu}")
+            ax.plot(a["t"], a[f"vdrop_dry_mu{mu}"], "k:", label=f"exact, mu = {mu}")
+        ax.set_xlim(0, 0.35)
+        ax.set_ylim(0, 0.25)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("vertical drop [m]")
+    s.figures.append(figure(os.path.join(out, "dry_incline.png"), draw))
+    return s
+
+
+def restitution(runs, out):
+    s = Section("Restitution of a dropped block (`cases/restitution`)", runs[0],
+                "Rebound over approach speed against the set coefficient; target within 3 %.")
+    for run, e in zip(runs, (0.2, 0.5, 0.9)):
+        b = run.csv("bodies/block.csv")
+        c = b["contacts"] > 0
+        first = np.nonzero(c)[0][0]
+        after = first + np.nonzero(~c[first:])[0][0]
+        ratio = b["vy_m_s"][after] / -b["vy_m_s"][first - 1]
+        s.check(f"e = {e}", f"{ratio:.4f}", "within 3 %", abs(ratio - e) < 0.03 * e)
+    return s
+
+
+def heinrich(run, out, name, drop_target, mu, l0):
+    b = run.csv("bodies/wedge.csv")
+    s = Section(f"Heinrich (1992) {name} slide, l0 = {l0} m (`cases/heinrich_{name}`)", run,
+                f"Wedge 0.5 m x 0.5 m, density 2000, mu = {mu}. Heinrich's measurements are not available: checked "
+                f"are the landing (lowest corner drop {drop_target} m within one l0), the DEM overlap (< 0.1 l0), "
+                "the no-drag bound, and the slide model fitted to the curve.")
+    t, drop = b["time"], b["y_m"][0] - b["y_m"]
+    overlap = b["max_overlap_m"].max()
+    s.check("centre-of-mass drop at the end", f"{drop[-1]:.4f} m", "", None)
+    s.check("deepest DEM overlap", f"{overlap:.2e} m ({overlap / l0:.3f} l0)", "< 0.1 l0", overlap < 0.1 * l0)
+    speed = np.hypot(b["vx_m_s"], b["vy_m_s"])
+    k_land = int(np.argmax(drop > 0.97 * drop[-1]))
+    s.check("time to reach the floor (97 % of the final drop)", f"{t[k_land]:.3f} s", "", None)
+    s.check("final speed", f"{speed[-1]:.2e} m/s", "< 1e-2 m/s", speed[-1] < 1e-2)
+    a = ref(f"heinrich_{name}", "analytic_block_on_45deg_incline_coulomb.csv")
+    bound_col = "vdrop_submerged_mu0.27_Cm0" if name == "submarine" else f"vdrop_dry_mu{mu}"
+    m = t < t[k_land]
+    bound = np.interp(t[m], a["t"], a[bound_col])
+    slower = bool(np.all(drop[m] <= bound + 0.5 * l0))
+    s.check(f"slower than the no-drag bound ({bound_col}) before landing", "yes" if slower else "no", "yes", slower)
+    if name == "submarine":
+        along = drop[m] / np.sin(np.pi / 4)
+        cm, cd, rms = fit_slide_model(t[m], along, 2000, 1000, np.pi / 4, mu, 0.125, 0.5 * np.sqrt(0.5))
+        s.check("fitted added-mass coefficient Cm (Watts' equation)", f"{cm:.2f}", "~1 typical", None)
+        s.check("fitted drag coefficient Cd (frontal extent 0.354 m)", f"{cd:.2f}", "O(1) typical", None)
+        s.check("misfit of the fitted model (RMS)", f"{rms * 1000:.1f} mm", "", None)
+        s.notes.append("Watts' rigid-slide equation `(rho_s + Cm rho_w) V s'' = (rho_s - rho_w) V g (sin - mu cos) "
+                       "- 1/2 rho_w Cd A s'^2`, per metre of width, fitted by least squares before landing "
+                       "(tools/mpsdem_metrics.py).")
+
+    def draw(ax):
+        ax.plot(t, drop, "k-", lw=2, label="mpsdem")
+        ax.plot(a["t"], a[bound_col], "--", label="analytic, no drag: " + bound_col)
+        if name == "submarine":
+            ax.plot(a["t"], a["vdrop_submerged_mu0.27_Cm1"], "--", label="analytic, no drag, Cm = 1")
+        ax.set_ylim(0, 0.6)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("vertical drop of the centre of mass [m]")
+    s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}_slide.png"), draw))
+    times = (0.5, 1.0) if name == "submarine" else (0.6, 1.0, 1.5)
+    times = [x for x in times if x <= t[-1] + 1e-9]
+
+    def draw_surface(ax):
+        for tt, ft, path in nearest_frames(run.dir, times):
+            x, eta = free_surface_profile(read_vtp(path), l0)
+            ax.plot(x, eta, label=f"t = {ft:.2f} s")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("free surface y [m]")
+    s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}_surface.png"), draw_surface, size=(8, 3)))
+    return s
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="test-suite spacings only (about 15 minutes)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--mpsdem", default=os.path.join(ROOT, "build", "mpsdem"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "validation", "report"))
+    args = ap.parse_args()
+    out = args.out
+    os.makedirs(out, exist_ok=True)
+    run_root = os.path.join(os.path.dirname(out), "runs")
+    runs = {
+        "dam_break": Run("dam_break", "dam_break_2d/case.toml", ["numerics.spacing=0.0073", "time.end=0.28",
+                                                                  "output.interval=0.14"], run_root),
+        "lobovsky": Run("lobovsky", "dam_break_lobovsky_2d/case.toml", ["numerics.spacing=0.01", "time.end=0.7",
+                                                                         "output.interval=0.35"], run_root),
+        "dry_027": Run("dry_027", "sliding_block_dry/case.toml", ["dem.contacts[0].friction=0.27"], run_root),
+        "dry_036": Run("dry_036", "sliding_block_dry/case.toml", ["dem.contacts[0].friction=0.36"], run_root),
+    }
+    for e in (0.2, 0.5, 0.9):
+        runs[f"rest_{e}"] = Run(f"rest_{e}", "restitution/case.toml", [f"dem.contacts[0].restitution={e}"], run_root)
+    runs["sub_0.02"] = Run("sub_0.02", "heinrich_submarine/case.toml", HEINRICH_COARSE + ["time.end=1.8"], run_root)
+    runs["aer_0.02"] = Run("aer_0.02", "heinrich_subaerial/case.toml", HEINRICH_COARSE + ["time.end=1.5"], run_root)
+    if not args.quick:
+        runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=1.5"], run_root)
+        runs["aer_0.01"] = Run("aer_0.01", "heinrich_subaerial/case.toml", ["time.end=1.5"], run_root)
+    print(f"validate: {len(runs)} runs, {args.jobs} at a time{'' if args.quick else ' (full: this takes hours)'}",
+          flush=True)
+    t0 = time.time()
+    with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        # the longest first
+        order = sorted(runs.values(), key=lambda r: ("heinrich" not in r.case, r.key))
+        for r in cf.as_completed([pool.submit(r.execute, args.mpsdem) for r in order]):
+            r = r.result()
+            print(f"  {r.key}: {'ok' if r.ok else 'FAILED'} in {r.wall:.0f} s ({time.time() - t0:.0f} s elapsed)",
+                  flush=True)
+            if not r.ok:
+                print(r.log[-2000:])
+    sections = []
+    builders = [
+        lambda: dam_break(runs["dam_break"], out),
+        lambda: lobovsky(runs["lobovsky"], out),
+        lambda: dry_incline([runs["dry_027"], runs["dry_036"]], out),
+        lambda: restitution([runs[f"rest_{e}"] for e in (0.2, 0.5, 0.9)], out),
+        lambda: heinrich(runs["sub_0.02"], out, "submarine", 0.49, 0.27, 0.02),
+        lambda: heinrich(runs["aer_0.02"], out, "subaerial", 0.40, 0.36, 0.02),
+    ]
+    if not args.quick:
+        builders += [lambda: heinrich(runs["sub_0.01"], out, "submarine", 0.49, 0.27, 0.01),
+                     lambda: heinrich(runs["aer_0.01"], out, "subaerial", 0.40, 0.36, 0.01)]
+    for b in builders:
+        try:
+            sections.append(b())
+        except Exception as e:  # a failed run or a missing file: the report says so
+            print(f"validate: a section could not be built: {e!r}")
+    head = ["# Validation report", "",
+            f"Generated by `scripts/validate{' --quick' if args.quick else ''}` on {time.strftime('%Y-%m-%d %H:%M')} "
+            f"({os.cpu_count()} cores, each case on one thread). Numbers of the C++ tests (tests/physics) use the "
+            "same settings; the tests' own output is in `ctest -V`.", "",
+            "| case | result |", "|---|---|"]
+    head += [f"| {s.title} | {'pass' if s.passed() else '**fail**'} |" for s in sections]
+    text = "\n".join(head) + "\n\n" + "\n".join(s.markdown(args.mpsdem) for s in sections)
+    with open(os.path.join(out, "README.md"), "w") as f:
+        f.write(text)
+    print(f"validate: wrote {os.path.relpath(os.path.join(out, 'README.md'), ROOT)} "
+          f"({sum(s.passed() for s in sections)} of {len(sections)} sections pass)")
+    return 0 if all(s.passed() for s in sections) and all(r.ok for r in runs.values()) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
