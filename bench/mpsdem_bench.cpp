@@ -18,7 +18,7 @@ namespace {
 using namespace mpsdem;
 
 struct Scenario {
-  std::string file;                    // relative to bench/cases
+  std::string file;                    // relative to bench/cases ("../../cases/..." for shipped cases)
   std::vector<std::string> overrides;  // --set style
   int steps;                           // default number of steps to time
 };
@@ -28,6 +28,11 @@ const std::map<std::string, Scenario>& scenarios() {
       {"dam_break_l0.01", {"dam_break_1x2.toml", {"numerics.spacing=0.01"}, 100}},
       {"dam_break_l0.005", {"dam_break_1x2.toml", {"numerics.spacing=0.005"}, 40}},
       {"dam_break_200k", {"dam_break_1x2.toml", {"numerics.spacing=0.00316"}, 20}},
+      // The paper's case at its resolution and steps (fluid 1e-4 s, DEM 1e-6 s): 1000 steps = 0.1 s.
+      {"heinrich_submarine", {"../../cases/heinrich_submarine/case.toml", {}, 1000}},
+      {"heinrich_submarine_cfl",
+       {"../../cases/heinrich_submarine/case.toml", {"time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"}, 200}},
+      {"hydrostatic_3d_100k", {"../../cases/hydrostatic_3d/case.toml", {"numerics.spacing=0.00215"}, 10}},
   };
   return s;
 }
@@ -38,11 +43,15 @@ double peak_rss_mb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-template <int D>
-void run(const std::string& name, const Scenario& sc, int steps, const std::vector<std::string>& extra) {
+toml::table scenario_case(const Scenario& sc, const std::vector<std::string>& extra) {
   toml::table root = parse_case_file(std::string(MPSDEM_BENCH_DIR) + "/cases/" + sc.file);
   apply_overrides(root, sc.overrides);
   apply_overrides(root, extra);
+  return root;
+}
+
+template <int D>
+void run(const std::string& name, const toml::table& root, int steps) {
   Simulation<D> sim(build_scene(read_case<D>(root)));
   const std::size_t particles = sim.particles().size();
   const std::size_t fluid = sim.particles().fluid_count();
@@ -100,7 +109,8 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "unknown scenario '{}' (--list shows them)\n", n);
       return 2;
     }
-    run<2>(n, it->second, steps > 0 ? steps : it->second.steps, sets);
+    const toml::table root = scenario_case(it->second, sets);
+    (case_dimension(root) == 3 ? run<3> : run<2>)(n, root, steps > 0 ? steps : it->second.steps);
   }
   return 0;
 }

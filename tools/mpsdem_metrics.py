@@ -32,15 +32,16 @@ def curve_errors(t_sim, y_sim, t_ref, y_ref, window=None, instants=(), relative=
             "n": int(m.sum()), "at": at}
 
 
-def first_crossing(t, y, level):
-    """First time y reaches level (linear interpolation between samples); NaN if never."""
+def first_crossing(t, y, level, interpolate=True):
+    """First time y reaches level (linear interpolation between samples, or the first sample
+    strictly above it with interpolate=False, as the C++ tests do); NaN if never."""
     t, y = np.asarray(t, float), np.asarray(y, float)
-    above = np.nonzero(y >= level)[0]
+    above = np.nonzero(y >= level if interpolate else y > level)[0]
     if len(above) == 0:
         return float("nan")
     k = above[0]
-    if k == 0:
-        return float(t[0])
+    if k == 0 or not interpolate:
+        return float(t[k])
     return float(t[k - 1] + (level - y[k - 1]) * (t[k] - t[k - 1]) / (y[k] - y[k - 1]))
 
 

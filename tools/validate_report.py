@@ -43,7 +43,7 @@ class Run:
         self.ok, self.wall, self.log = False, 0.0, ""
 
     def command(self, mpsdem):
-        cmd = [mpsdem, "run", os.path.join("cases", self.case), "--out", self.dir, "--overwrite", "-q",
+        cmd = [mpsdem, "run", os.path.join("cases", self.case), "--out", os.path.relpath(self.dir, ROOT), "--overwrite", "-q",
                "--threads", "1"]
         for s in self.sets:
             cmd += ["--set", s]
@@ -142,7 +142,7 @@ def lobovsky(run, out):
     p = run.csv("probes/sensor1.csv")
     T, P = p["time"] * np.sqrt(g / H), p[[k for k in p if k != "time"][0]] / (rho * g * H)
     r = ref("dam_break_lobovsky_2d", "lobovsky_2014_H300_sensor1_z3mm.csv")
-    ts, tr = first_crossing(T, P, 0.5), first_crossing(r["T"], r["value"], 0.5)
+    ts, tr = first_crossing(T, P, 0.5, interpolate=False), first_crossing(r["T"], r["value"], 0.5, interpolate=False)
     s.check("impact arrival T", f"{ts:.3f} (measured {tr:.3f}, {100 * (ts - tr) / tr:+.1f} %)", "within 10 %",
             abs(ts - tr) < 0.10 * tr)
     pk, tpk = peak(T, P)
@@ -195,6 +195,25 @@ def restitution(runs, out):
     return s
 
 
+def lowest_corner(run_dir, body):
+    """Height of the body's lowest corner in time: the polygon of the run's case.toml moved by the
+    body's pose (centre of mass and angle)."""
+    import re
+    with open(os.path.join(run_dir, "case.toml")) as f:
+        text = f.read()
+    body_table = text[text.index("[[bodies]]"):]
+    poly = np.array(eval(re.search(r"polygon = (\[ ?\[.*?\] ?\])", body_table).group(1)))
+    x, y = poly[:, 0], poly[:, 1]
+    xs, ys = np.roll(x, -1), np.roll(y, -1)
+    c = x * ys - xs * y
+    area = c.sum() / 2
+    com = np.array([((x + xs) * c).sum(), ((y + ys) * c).sum()]) / (6 * area)
+    rel = poly - com
+    th = body["angle_rad"]
+    ys_world = body["y_m"][:, None] + np.sin(th)[:, None] * rel[None, :, 0] + np.cos(th)[:, None] * rel[None, :, 1]
+    return ys_world.min(axis=1)
+
+
 def heinrich(run, out, name, drop_target, mu, l0):
     b = run.csv("bodies/wedge.csv")
     s = Section(f"Heinrich (1992) {name} slide, l0 = {l0} m (`cases/heinrich_{name}`)", run,
@@ -203,11 +222,15 @@ def heinrich(run, out, name, drop_target, mu, l0):
                 "the no-drag bound, and the slide model fitted to the curve.")
     t, drop = b["time"], b["y_m"][0] - b["y_m"]
     overlap = b["max_overlap_m"].max()
+    low = lowest_corner(run.dir, b)
+    corner_drop = low[0] - low
+    s.check("drop of the lowest corner at the end", f"{corner_drop[-1]:.4f} m", f"{drop_target} m +- {l0}",
+            abs(corner_drop[-1] - drop_target) <= l0)
     s.check("centre-of-mass drop at the end", f"{drop[-1]:.4f} m", "", None)
     s.check("deepest DEM overlap", f"{overlap:.2e} m ({overlap / l0:.3f} l0)", "< 0.1 l0", overlap < 0.1 * l0)
     speed = np.hypot(b["vx_m_s"], b["vy_m_s"])
-    k_land = int(np.argmax(drop > 0.97 * drop[-1]))
-    s.check("time to reach the floor (97 % of the final drop)", f"{t[k_land]:.3f} s", "", None)
+    k_land = int(np.argmax(corner_drop > drop_target - 0.5 * l0))
+    s.check("time to reach the floor (lowest corner within l0/2 of it)", f"{t[k_land]:.3f} s", "", None)
     s.check("final speed", f"{speed[-1]:.2e} m/s", "< 1e-2 m/s", speed[-1] < 1e-2)
     a = ref(f"heinrich_{name}", "analytic_block_on_45deg_incline_coulomb.csv")
     bound_col = "vdrop_submerged_mu0.27_Cm0" if name == "submarine" else f"vdrop_dry_mu{mu}"
@@ -253,6 +276,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--mpsdem", default=os.path.join(ROOT, "build", "mpsdem"))
     ap.add_argument("--out", default=os.path.join(ROOT, "validation", "report"))
+    ap.add_argument("--report-only", action="store_true", help="rebuild the report from the runs already in validation/runs")
     args = ap.parse_args()
     out = args.out
     os.makedirs(out, exist_ok=True)
@@ -275,9 +299,13 @@ def main():
     print(f"validate: {len(runs)} runs, {args.jobs} at a time{'' if args.quick else ' (full: this takes hours)'}",
           flush=True)
     t0 = time.time()
+    if args.report_only:
+        for r in runs.values():
+            r.ok = os.path.isfile(os.path.join(r.dir, "run.json"))
+            r.wall = r.info().get("wall_time_s", 0.0) if r.ok else 0.0
     with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         # the longest first
-        order = sorted(runs.values(), key=lambda r: ("heinrich" not in r.case, r.key))
+        order = [] if args.report_only else sorted(runs.values(), key=lambda r: ("heinrich" not in r.case, r.key))
         for r in cf.as_completed([pool.submit(r.execute, args.mpsdem) for r in order]):
             r = r.result()
             print(f"  {r.key}: {'ok' if r.ok else 'FAILED'} in {r.wall:.0f} s ({time.time() - t0:.0f} s elapsed)",

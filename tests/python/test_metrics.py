@@ -40,6 +40,7 @@ class Events(unittest.TestCase):
     def test_first_crossing_interpolates(self):
         self.assertAlmostEqual(first_crossing([0, 1, 2], [0, 0, 2], 1.0), 1.5)
         self.assertTrue(np.isnan(first_crossing([0, 1], [0, 0.5], 1.0)))
+        self.assertEqual(first_crossing([0, 1, 2, 3], [0, 0, 1.0, 2], 1.0, interpolate=False), 3)
 
     def test_peak(self):
         t = np.linspace(0, 1, 1001)
