@@ -1,23 +1,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# A GoogleTest executable from the sources in `folder`, its tests under `label` (one label:
+# gtest_discover_tests cannot pass a list), on one thread.
+function(mpsdem_run_tests name folder label)
+  file(GLOB sources CONFIGURE_DEPENDS ${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE mpsdem_lib GTest::gtest_main mpsdem_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE MPSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
+endfunction()
+
 # Unit tests: operators, kernels, neighbour search, parsers. Fast; part of the default suite.
-file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
-add_executable(unit_tests ${UNIT_SOURCES})
-target_link_libraries(unit_tests PRIVATE mpsdem_lib GTest::gtest_main mpsdem_warnings)
-target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(unit_tests PRIVATE MPSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(unit_tests PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
+mpsdem_run_tests(unit_tests unit unit)
 
 # Physics tests: whole runs against analytic or measured data.
-file(GLOB PHYSICS_SOURCES CONFIGURE_DEPENDS physics/*.cpp)
-if(PHYSICS_SOURCES)
-  add_executable(physics_tests ${PHYSICS_SOURCES})
-  target_link_libraries(physics_tests PRIVATE mpsdem_lib GTest::gtest_main mpsdem_warnings)
-  target_include_directories(physics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(physics_tests PRIVATE MPSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(physics_tests PROPERTIES LABELS "physics" ENVIRONMENT "OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
-endif()
+mpsdem_run_tests(physics_tests physics physics)
 
 # Command-line behaviour on bad input: every broken case exits non-zero, names the key, leaves
 # no run folder.
@@ -25,17 +27,8 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_bad_in
 set_tests_properties(cli.bad_input PROPERTIES LABELS "cli")
 
 # Validation tests that miss their targets today (kept with the targets' tolerances): label
-# "heavy" (one label: gtest_discover_tests cannot pass a list), out of the default suite;
-# scripts/validate runs them.
-file(GLOB VALIDATION_SOURCES CONFIGURE_DEPENDS validation/*.cpp)
-if(VALIDATION_SOURCES)
-  add_executable(validation_tests ${VALIDATION_SOURCES})
-  target_link_libraries(validation_tests PRIVATE mpsdem_lib GTest::gtest_main mpsdem_warnings)
-  target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(validation_tests PRIVATE MPSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(validation_tests PROPERTIES LABELS "heavy" ENVIRONMENT "OMP_NUM_THREADS=1"
-    DISCOVERY_TIMEOUT 60)
-endif()
+# "heavy", out of the default suite (`ctest -L heavy`).
+mpsdem_run_tests(validation_tests validation heavy)
 
 # Restart: stopped (after N steps, SIGTERM, SIGKILL) and resumed runs equal the uninterrupted run.
 add_test(NAME cli.restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart.sh $<TARGET_FILE:mpsdem>

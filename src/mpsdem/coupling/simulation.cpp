@@ -180,6 +180,9 @@ template <int D>
 StepReport Simulation<D>::advance(double dt) {
   StepReport r;
   r.dt = dt;
+  // The AMG hierarchy is rebuilt on steps that are multiples of amg_reuse: a schedule of the step
+  // number alone, so checkpoints (taken at such steps) resume bitwise.
+  if (step_ % static_cast<std::size_t>(scene_.spec.mps.amg_reuse) == 0) fluid_.refresh_solver_setup();
   r.fluid = fluid_.step(scene_.particles, search_, dt, timer_);
   if (!scene_.bodies.empty()) {
     auto t = timer_.scope(Phase::Bodies);

@@ -68,6 +68,8 @@ class Simulation {
   void write_state(BinaryWriter& w) const;
   // Throws InputError when the state does not belong to this case (other particle or body counts).
   void read_state(BinaryReader& r);
+  // Whether a checkpoint taken now resumes bitwise: at steps where the solver's setup is rebuilt.
+  bool at_checkpoint_step() const { return step_ % static_cast<std::size_t>(scene_.spec.mps.amg_reuse) == 0; }
 
   // Start-up warnings (for example a DEM step too long for the contact stiffness).
   const std::vector<std::string>& warnings() const { return warnings_; }

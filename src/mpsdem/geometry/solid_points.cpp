@@ -72,16 +72,24 @@ std::vector<SolidPoint<2>> polyline_points(const std::vector<Vec<2>>& pts, bool 
   return out;
 }
 
+namespace {
+// n cells per axis of size s ~ l0 tiling [min, max] exactly.
+template <int D>
+void cell_grid(const Vec<D>& min, const Vec<D>& max, double l0, IVec<D>& n, Vec<D>& s) {
+  for (int d = 0; d < D; ++d) {
+    n[d] = std::max(1, static_cast<int>(std::lround((max[d] - min[d]) / l0)));
+    s[d] = (max[d] - min[d]) / n[d];
+  }
+}
+}  // namespace
+
 template <int D>
 std::vector<SolidPoint<D>> box_tank_points(const Vec<D>& min, const Vec<D>& max, double l0, int layers) {
   // Cells of size s ~ l0 tile the tank; solid particles sit at the centres of the cells outside it,
   // the wall layer in the first ring (half a cell outside the inner faces).
   IVec<D> n;
   Vec<D> s;
-  for (int d = 0; d < D; ++d) {
-    n[d] = std::max(1, static_cast<int>(std::lround((max[d] - min[d]) / l0)));
-    s[d] = (max[d] - min[d]) / n[d];
-  }
+  cell_grid(min, max, l0, n, s);
   std::vector<SolidPoint<D>> out;
   IVec<D> k = IVec<D>::Constant(-layers - 1);
   auto upper = [&](int d) { return d == D - 1 ? n[d] - 1 : n[d] + layers; };
@@ -126,10 +134,7 @@ template <int D>
 std::vector<SolidPoint<D>> box_body_points(const Vec<D>& min, const Vec<D>& max, double l0, int layers) {
   IVec<D> n;
   Vec<D> s;
-  for (int d = 0; d < D; ++d) {
-    n[d] = std::max(1, static_cast<int>(std::lround((max[d] - min[d]) / l0)));
-    s[d] = (max[d] - min[d]) / n[d];
-  }
+  cell_grid(min, max, l0, n, s);
   // Particles at the centres of the cells tiling the box, the surface layer in the outermost ring.
   std::vector<SolidPoint<D>> out;
   IVec<D> k = IVec<D>::Zero();

@@ -12,7 +12,7 @@ template <int D>
 FluidSolver<D>::FluidSolver(const MpsParameters<D>& params)
     : params_(params),
       solver_(make_pressure_solver(params.pressure_solver, params.solver_tolerance,
-                                   params.solver_max_iterations, params.amg_reuse)) {}
+                                   params.solver_max_iterations)) {}
 
 template <int D>
 void FluidSolver<D>::update_density_and_surface(ParticleSet<D>& ps, const NeighborList& nl) const {

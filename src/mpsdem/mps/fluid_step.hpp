@@ -33,6 +33,8 @@ class FluidSolver {
   void update_density_and_surface(ParticleSet<D>& ps, const NeighborList& nl) const;
 
   const MpsParameters<D>& parameters() const { return params_; }
+  // The next solve rebuilds the solver's setup (the AMG hierarchy), see Simulation::advance.
+  void refresh_solver_setup() { solver_->refresh_setup(); }
   // The last step's pressure system (which particles carried a pressure in the gradient).
   const PressureSystem<D>& pressure_system() const { return system_; }
 

@@ -33,8 +33,7 @@ HYPRE_Int skip_setup(HYPRE_Solver, HYPRE_ParCSRMatrix, HYPRE_ParVector, HYPRE_Pa
 
 class HypreAmgCg final : public PressureSolver {
  public:
-  HypreAmgCg(double tolerance, int max_iterations, int reuse)
-      : tolerance_(tolerance), max_iterations_(max_iterations), reuse_(std::max(1, reuse)) {
+  HypreAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {
     ensure_mpi();
   }
   ~HypreAmgCg() override { release(); }
@@ -83,9 +82,12 @@ class HypreAmgCg final : public PressureSolver {
     make_vector(b.data(), ib, pb);
     make_vector(x.data(), ix, px);
 
-    // The AMG hierarchy is rebuilt every `reuse_` solves and reused as a preconditioner between;
+    // The AMG hierarchy is rebuilt when asked (refresh_setup: every numerics.amg_reuse steps, on
+    // a schedule of the step number so that a resumed run rebuilds where the original did) and
+    // reused as a preconditioner between;
     // a solve that fails with a reused hierarchy is repeated with a fresh one.
-    bool rebuild = !amg_ || ++solves_since_setup_ >= reuse_ || n != last_n_;
+    bool rebuild = !amg_ || refresh_ || n != last_n_;
+    refresh_ = false;
     for (int attempt = 0; attempt < 2; ++attempt) {
     if (rebuild) {
       release();
@@ -95,12 +97,11 @@ class HypreAmgCg final : public PressureSolver {
       HYPRE_BoomerAMGSetPMaxElmts(amg_, 4);
       HYPRE_BoomerAMGSetAggNumLevels(amg_, 1);
       HYPRE_BoomerAMGSetStrongThreshold(amg_, 0.25);
-      HYPRE_BoomerAMGSetRelaxType(amg_, 8);          // l1-scaled symmetric Gauss-Seidel
+      HYPRE_BoomerAMGSetRelaxType(amg_, 18);         // l1-scaled Jacobi (cheapest per cycle here)
       HYPRE_BoomerAMGSetNumSweeps(amg_, 1);
       HYPRE_BoomerAMGSetMaxIter(amg_, 1);
       HYPRE_BoomerAMGSetTol(amg_, 0.0);
       HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
-      solves_since_setup_ = 0;
       last_n_ = n;
     }
     HYPRE_Solver pcg;
@@ -135,6 +136,7 @@ class HypreAmgCg final : public PressureSolver {
     return s;
   }
   std::string name() const override { return "amg-cg"; }
+  void refresh_setup() override { refresh_ = true; }
 
  private:
   void release() {
@@ -143,16 +145,15 @@ class HypreAmgCg final : public PressureSolver {
   }
   double tolerance_;
   int max_iterations_;
-  int reuse_;
   HYPRE_Solver amg_ = nullptr;
-  int solves_since_setup_ = 0;
+  bool refresh_ = true;
   HYPRE_Int last_n_ = -1;
 };
 
 }  // namespace
 
-std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations, int reuse) {
-  return std::make_unique<HypreAmgCg>(tolerance, max_iterations, reuse);
+std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations) {
+  return std::make_unique<HypreAmgCg>(tolerance, max_iterations);
 }
 
 }  // namespace mpsdem

@@ -6,7 +6,7 @@
 
 namespace mpsdem {
 
-// reuse: rebuild the AMG hierarchy every `reuse` solves (1: every solve).
-std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations, int reuse);
+// The AMG hierarchy is built on the first solve and then only after refresh_setup().
+std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations);
 
 }  // namespace mpsdem

@@ -54,11 +54,10 @@ std::vector<std::string> pressure_solver_names() {
 }
 
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
-                                                     int max_iterations, int amg_reuse) {
+                                                     int max_iterations) {
 #ifdef MPSDEM_HAVE_HYPRE
-  if (name == "amg-cg") return make_hypre_amg_cg(tolerance, max_iterations, amg_reuse);
+  if (name == "amg-cg") return make_hypre_amg_cg(tolerance, max_iterations);
 #else
-  (void)amg_reuse;
 #endif
   if (name == "cg-ic") {
     return std::make_unique<EigenCg<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>>(

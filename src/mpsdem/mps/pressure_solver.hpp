@@ -21,13 +21,14 @@ class PressureSolver {
   // Solves A x = b for symmetric positive definite A; x holds the initial guess on entry.
   virtual SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
   virtual std::string name() const = 0;
+  // Solvers with an expensive setup (AMG) reuse it across solves until this is called.
+  virtual void refresh_setup() {}
 };
 
 // Names: "cg-jacobi" (CG, diagonal preconditioner), "cg-ic" (CG, incomplete Cholesky), "amg-cg"
-// (CG, hypre BoomerAMG; when built with hypre). amg_reuse: rebuild the AMG hierarchy every so many
-// solves.
+// (CG, hypre BoomerAMG; when built with hypre; its hierarchy is rebuilt on refresh_setup()).
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
-                                                     int max_iterations, int amg_reuse = 1);
+                                                     int max_iterations);
 std::vector<std::string> pressure_solver_names();
 
 }  // namespace mpsdem

@@ -241,7 +241,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   const StopSignals signals;
   const bool tty = isatty(fileno(stderr));
   double last_progress = 0.0, last_checkpoint = 0.0;
-  bool stepping = false;
+  bool stepping = false, due = false;
 
   try {
     while (!sim.finished()) {
@@ -270,10 +270,15 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
       const auto& ck = spec.checkpoint;
       const int sig = g_stop_signal.load();
       const bool stop = sig != 0 || (opt.stop_after_steps > 0 && sim.step_count() - first_step >= opt.stop_after_steps);
-      if (!sim.finished() && (stop || (ck.every_steps > 0 && sim.step_count() % ck.every_steps == 0) ||
-                              (ck.every_minutes > 0.0 && w - last_checkpoint >= 60.0 * ck.every_minutes))) {
+      // A checkpoint that is due waits for a step where the solver setup is rebuilt (at most
+      // amg_reuse - 1 steps), so that the resumed run is bitwise the uninterrupted one.
+      due = due || stop || (ck.every_steps > 0 && sim.step_count() % ck.every_steps == 0) ||
+            (ck.every_minutes > 0.0 && w - last_checkpoint >= 60.0 * ck.every_minutes);
+      const bool saved = !sim.finished() && due && sim.at_checkpoint_step();
+      if (saved) {
         save(opt.out_dir / kCheckpointFile);
         last_checkpoint = w;
+        due = false;
       }
       if (opt.progress && (w - last_progress > (tty ? 1.0 : 10.0) || sim.finished())) {
         last_progress = w;
@@ -284,7 +289,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
                    tty ? "\r" : "", t, spec.time.end, sim.step_count(), rate, dt, r.fluid.solve.iterations,
                    hms(eta), tty ? "   " : "\n");
       }
-      if (stop && !sim.finished()) {
+      if (stop && saved) {
         result.interrupted = true;
         result.signal = sig;
         break;
