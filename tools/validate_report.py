@@ -25,7 +25,7 @@ sys.path.insert(0, HERE)
 from mpsdem_csv import read_csv  # noqa: E402
 from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak  # noqa: E402
 from mpsdem_plot import free_surface_profile, nearest_frames  # noqa: E402
-from mpsdem_vtk import read_vtp  # noqa: E402
+from mpsdem_vtk import KIND_FLUID, read_vtp, series_files  # noqa: E402
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
@@ -198,6 +198,44 @@ def restitution(runs, out):
 def lowest_corner(run_dir, body):
     """Height of the body's lowest corner in time: the polygon of the run's case.toml moved by the
     body's pose (centre of mass and angle)."""
+    poly, com = body_polygon(run_dir)
+    rel = poly - com
+    th = body["angle_rad"]
+    ys_world = body["y_m"][:, None] + np.sin(th)[:, None] * rel[None, :, 0] + np.cos(th)[:, None] * rel[None, :, 1]
+    return ys_world.min(axis=1)
+
+
+def leaks(run_dir, body, l0):
+    """Fluid particles more than l0/2 behind the ramp (x + y = 1 for x < 1) or the floor, and
+    inside the wedge at its pose, summed over every frame: (behind, inside, frames)."""
+    from matplotlib.path import Path
+    poly, com = body_polygon(run_dir)
+    behind = inside = frames = 0
+    for t, path in series_files(os.path.join(run_dir, "series.pvd")):
+        f = read_vtp(path)
+        x = f["points"][f["kind"] == KIND_FLUID][:, :2]
+        depth = np.where(x[:, 0] < 1.0, (1.0 - x[:, 0] - x[:, 1]) / np.sqrt(2.0), -x[:, 1])
+        behind += int((depth > 0.5 * l0).sum())
+        k = int(np.argmin(np.abs(body["time"] - t)))
+        th = body["angle_rad"][k]
+        rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+        wedge = (rot @ (poly - com).T).T + [body["x_m"][k], body["y_m"][k]]
+        # inside the outline and farther than l0/2 from it
+        inner = Path(wedge).contains_points(x)
+        if inner.any():
+            d = np.full(inner.sum(), np.inf)
+            for a_, b_ in zip(wedge, np.roll(wedge, -1, axis=0)):
+                ab = b_ - a_
+                p = x[inner] - a_
+                u = np.clip(p @ ab / (ab @ ab), 0, 1)
+                d = np.minimum(d, np.linalg.norm(p - np.outer(u, ab), axis=1))
+            inside += int((d > 0.5 * l0).sum())
+        frames += 1
+    return behind, inside, frames
+
+
+def body_polygon(run_dir):
+    """The first body's polygon in the run's case.toml and its centroid."""
     import re
     with open(os.path.join(run_dir, "case.toml")) as f:
         text = f.read()
@@ -207,11 +245,7 @@ def lowest_corner(run_dir, body):
     xs, ys = np.roll(x, -1), np.roll(y, -1)
     c = x * ys - xs * y
     area = c.sum() / 2
-    com = np.array([((x + xs) * c).sum(), ((y + ys) * c).sum()]) / (6 * area)
-    rel = poly - com
-    th = body["angle_rad"]
-    ys_world = body["y_m"][:, None] + np.sin(th)[:, None] * rel[None, :, 0] + np.cos(th)[:, None] * rel[None, :, 1]
-    return ys_world.min(axis=1)
+    return poly, np.array([((x + xs) * c).sum(), ((y + ys) * c).sum()]) / (6 * area)
 
 
 def heinrich(run, out, name, drop_target, mu, l0):
@@ -232,6 +266,9 @@ def heinrich(run, out, name, drop_target, mu, l0):
     k_land = int(np.argmax(corner_drop > drop_target - 0.5 * l0))
     s.check("time to reach the floor (lowest corner within l0/2 of it)", f"{t[k_land]:.3f} s", "", None)
     s.check("final speed", f"{speed[-1]:.2e} m/s", "< 1e-2 m/s", speed[-1] < 1e-2)
+    behind, inside, frames = leaks(run.dir, b, l0)
+    s.check(f"fluid behind the ramp / inside the wedge by more than l0/2 (in {frames} frames)", f"{behind} / {inside}",
+            "0 / 0", behind == 0 and inside == 0)
     a = ref(f"heinrich_{name}", "analytic_block_on_45deg_incline_coulomb.csv")
     bound_col = "vdrop_submerged_mu0.27_Cm0" if name == "submarine" else f"vdrop_dry_mu{mu}"
     m = t < t[k_land]
@@ -267,7 +304,34 @@ def heinrich(run, out, name, drop_target, mu, l0):
         ax.set_xlabel("x [m]")
         ax.set_ylabel("free surface y [m]")
     s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}_surface.png"), draw_surface, size=(8, 3)))
+    if l0 <= 0.01:  # the paper's Fig. 5 / Fig. 9: pressure at six instants
+        instants = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5) if name == "submarine" else (0.5, 0.6, 0.7, 0.8, 1.0, 1.5)
+        s.figures.append(pressure_panels(run.dir, os.path.join(out, f"heinrich_{name}_{l0}_pressure.png"),
+                                         [x for x in instants if x <= t[-1] + 1e-9], l0))
     return s
+
+
+def pressure_panels(run_dir, path, instants, l0):
+    rows = len(instants) // 2 + len(instants) % 2
+    fig, axes = plt.subplots(rows, 2, figsize=(11, 1.9 * rows), constrained_layout=True)
+    frames = [(ft, read_vtp(fpath)) for tt, ft, fpath in nearest_frames(run_dir, instants)]
+    vmax = 1.1 * max(np.percentile(f["pressure"][f["kind"] == KIND_FLUID], 99) for _, f in frames) / 1000.0
+    for ax, (ft, f) in zip(axes.flat, frames):
+        pts, kind, body = f["points"], f["kind"], f["body"]
+        fl = kind == KIND_FLUID
+        sc = ax.scatter(pts[fl, 0], pts[fl, 1], c=f["pressure"][fl] / 1000.0, s=1.2, cmap="jet", lw=0, vmin=0,
+                        vmax=vmax)
+        ax.scatter(pts[~fl & (body < 0), 0], pts[~fl & (body < 0), 1], c="k", s=1.0, lw=0)
+        ax.scatter(pts[~fl & (body >= 0), 0], pts[~fl & (body >= 0), 1], c="0.4", s=1.0, lw=0)
+        ax.set_aspect("equal")
+        ax.set_xlim(0, 3.0)
+        ax.set_ylim(-0.05, 1.15)
+        ax.set_title(f"t = {ft:.2f} s", fontsize=9)
+        ax.tick_params(labelsize=7)
+    fig.colorbar(sc, ax=axes, label="p [kPa]", shrink=0.8)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return os.path.basename(path)
 
 
 def main():
@@ -280,7 +344,7 @@ def main():
     args = ap.parse_args()
     out = args.out
     os.makedirs(out, exist_ok=True)
-    run_root = os.path.join(os.path.dirname(out), "runs")
+    run_root = os.path.join(ROOT, "validation", "runs")
     runs = {
         "dam_break": Run("dam_break", "dam_break_2d/case.toml", ["numerics.spacing=0.0073", "time.end=0.28",
                                                                   "output.interval=0.14"], run_root),
