@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include <toml++/toml.hpp>
+#include <toml++/toml.h>
 
 #include "mpsdem/core/error.hpp"
 #include "mpsdem/setup/read_case.hpp"

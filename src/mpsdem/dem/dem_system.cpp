@@ -189,27 +189,27 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
 
 template <int D>
 std::vector<Vec<D>> DemSystem<D>::initial_separation(const ParticleSet<D>& ps,
-                                                     const std::vector<RigidBody<D>>& bodies) const {
+                                                     const std::vector<RigidBody<D>>& bodies) {
   // For each body: the shift along the mean normal of the touched panels that removes its
-  // deepest overlap with fixed walls.
+  // deepest overlap with fixed walls. Candidates from the grid search of prepare().
   std::vector<Vec<D>> shift(bodies.size(), Vec<D>::Zero());
   std::vector<Vec<D>> nsum(bodies.size(), Vec<D>::Zero());
   std::vector<double> deepest(bodies.size(), 0.0);
-  for (std::size_t s = 0; s < spheres_.size(); ++s) {
+  prepare(ps, bodies, 0.0);
+  for (const auto& [s, k] : sphere_panel_) {
+    const auto& pn = panels_[k];
     const double contact = spheres_[s].radius + radius_;
     const auto& body = bodies[spheres_[s].body];
     const Vec<D> x = body.state.position + body.rotation() * spheres_[s].local;
-    for (const auto& pn : panels_) {
-      if (!has_pair(spheres_[s].material, pn.material)) continue;
-      double along = 0.0;
-      if (!on_panel(pn, Vec<D>(x - ps.x[pn.particle]), along)) continue;
-      const Vec<D>& n = pn.normal;
-      const double overlap = contact - along;
-      if (overlap <= 0.0 || along < -contact) continue;
-      nsum[spheres_[s].body] += n;
-      deepest[spheres_[s].body] = std::max(deepest[spheres_[s].body], overlap);
-    }
+    double along = 0.0;
+    if (!on_panel(pn, Vec<D>(x - ps.x[pn.particle]), along)) continue;
+    const double overlap = contact - along;
+    if (overlap <= 0.0 || along < -contact) continue;
+    nsum[spheres_[s].body] += pn.normal;
+    deepest[spheres_[s].body] = std::max(deepest[spheres_[s].body], overlap);
   }
+  sphere_panel_.clear();
+  sphere_sphere_.clear();
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (deepest[b] > 0.0 && nsum[b].norm() > 0.0) {
       const Vec<D> n = nsum[b].normalized();

@@ -72,7 +72,7 @@ class DemSystem {
 
   // Largest overlap of any body sphere with a panel or another sphere, at the current states
   // (used to place bodies at the contact distance at start-up).
-  std::vector<Vec<D>> initial_separation(const ParticleSet<D>& ps, const std::vector<RigidBody<D>>& bodies) const;
+  std::vector<Vec<D>> initial_separation(const ParticleSet<D>& ps, const std::vector<RigidBody<D>>& bodies);
 
   // The contact histories (for checkpoints): key -> tangential spring.
   const std::unordered_map<std::uint64_t, Vec<D>>& history() const { return history_; }
