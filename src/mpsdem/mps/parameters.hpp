@@ -34,7 +34,7 @@ struct MpsParameters {
   std::string pressure_solver = "cg-jacobi";
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
   int solver_max_iterations = 2000;
-  int amg_reuse = 1;               // amg-cg: rebuild the AMG hierarchy every amg_reuse steps
+  int amg_reuse = 10;              // amg-cg: rebuild the AMG hierarchy every amg_reuse steps
 
   // Derived by finalize().
   Kernel w_density{0.0};

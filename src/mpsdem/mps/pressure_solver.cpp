@@ -45,6 +45,14 @@ class EigenCg final : public PressureSolver {
 
 }  // namespace
 
+std::string default_pressure_solver() {
+#ifdef MPSDEM_HAVE_HYPRE
+  return "amg-cg";  // 2.1x faster than cg-jacobi on the 20k dam break (docs/performance.md)
+#else
+  return "cg-jacobi";
+#endif
+}
+
 std::vector<std::string> pressure_solver_names() {
 #ifdef MPSDEM_HAVE_HYPRE
   return {"cg-jacobi", "cg-ic", "amg-cg"};

@@ -30,5 +30,7 @@ class PressureSolver {
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
                                                      int max_iterations);
 std::vector<std::string> pressure_solver_names();
+// "amg-cg" in a build with hypre, else "cg-jacobi".
+std::string default_pressure_solver();
 
 }  // namespace mpsdem
