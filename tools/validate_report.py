@@ -59,7 +59,11 @@ class Run:
         return read_csv(os.path.join(self.dir, rel))
 
     def info(self):
-        with open(os.path.join(self.dir, "run.json")) as f:
+        """run.json, or {} for a run that was stopped before writing it."""
+        path = os.path.join(self.dir, "run.json")
+        if not os.path.isfile(path):
+            return {}
+        with open(path) as f:
             return json.load(f)
 
 
@@ -97,6 +101,8 @@ class Section:
         out += [""] + self.notes
         cmd = " ".join(shlex.quote(c) for c in self.run.command("build/mpsdem"))
         info = self.run.info() if self.run.ok else {}
+        if self.run.ok and not info:
+            out.append("This run was stopped before its end (no run.json): the numbers cover the time it reached.")
         particles = info.get("particles", {})
         out += ["", f"Wall time {self.run.wall:.0f} s (1 thread). Particles {particles.get('total', '?')}; fluid "
                 f"{particles.get('fluid', '?')} at the start, {particles.get('fluid_at_end', '?')} at the end "
@@ -248,9 +254,24 @@ def body_polygon(run_dir):
     return poly, np.array([((x + xs) * c).sum(), ((y + ys) * c).sum()]) / (6 * area)
 
 
-def heinrich(run, out, name, drop_target, mu, l0):
+def step_comparison(fixed, cfl, out):
+    """The slide curve with a CFL-limited fluid step against the paper's fixed 1e-4 s."""
+    a, b = fixed.csv("bodies/wedge.csv"), cfl.csv("bodies/wedge.csv")
+    t_end = min(a["time"][-1], b["time"][-1])
+    t = np.linspace(0, t_end, 200)
+    da = np.interp(t, a["time"], a["y_m"][0] - a["y_m"])
+    db = np.interp(t, b["time"], b["y_m"][0] - b["y_m"])
+    diff = np.abs(db - da).max() / da.max()
+    s = Section("Heinrich submarine, l0 = 0.01 m: CFL-limited step against the fixed step", cfl,
+                f"Slide curve (drop of the centre of mass) with CFL 0.2, dt <= 5e-4 s against the paper's "
+                f"dt = 1e-4 s, compared for t <= {t_end:.2f} s. Target (performance issue): within 1 %.")
+    s.check("largest difference / largest drop", f"{100 * diff:.2f} %", "< 1 %", diff < 0.01)
+    return s
+
+
+def heinrich(run, out, name, drop_target, mu, l0, tag=""):
     b = run.csv("bodies/wedge.csv")
-    s = Section(f"Heinrich (1992) {name} slide, l0 = {l0} m (`cases/heinrich_{name}`)", run,
+    s = Section(f"Heinrich (1992) {name} slide, l0 = {l0} m{' (CFL step)' if tag else ''} (`cases/heinrich_{name}`)", run,
                 f"Wedge 0.5 m x 0.5 m, density 2000, mu = {mu}. Heinrich's measurements are not available: checked "
                 f"are the landing (lowest corner drop {drop_target} m within one l0), the DEM overlap (< 0.1 l0), "
                 "the no-drag bound, and the slide model fitted to the curve.")
@@ -263,8 +284,10 @@ def heinrich(run, out, name, drop_target, mu, l0):
     s.check("centre-of-mass drop at the end", f"{drop[-1]:.4f} m", "", None)
     s.check("deepest DEM overlap", f"{overlap:.2e} m ({overlap / l0:.3f} l0)", "< 0.1 l0", overlap < 0.1 * l0)
     speed = np.hypot(b["vx_m_s"], b["vy_m_s"])
-    k_land = int(np.argmax(corner_drop > drop_target - 0.5 * l0))
-    s.check("time to reach the floor (lowest corner within l0/2 of it)", f"{t[k_land]:.3f} s", "", None)
+    landed = corner_drop > drop_target - 0.5 * l0
+    k_land = int(np.argmax(landed)) if landed.any() else len(t) - 1
+    s.check("time to reach the floor (lowest corner within l0/2 of it)",
+            f"{t[k_land]:.3f} s" if landed.any() else f"not reached by t = {t[-1]:.2f} s", "", None)
     s.check("final speed", f"{speed[-1]:.2e} m/s", "< 1e-2 m/s", speed[-1] < 1e-2)
     behind, inside, frames = leaks(run.dir, b, l0)
     s.check(f"fluid behind the ramp / inside the wedge by more than l0/2 (in {frames} frames)", f"{behind} / {inside}",
@@ -293,7 +316,7 @@ def heinrich(run, out, name, drop_target, mu, l0):
         ax.set_ylim(0, 0.6)
         ax.set_xlabel("t [s]")
         ax.set_ylabel("vertical drop of the centre of mass [m]")
-    s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}_slide.png"), draw))
+    s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}{tag}_slide.png"), draw))
     times = (0.5, 1.0) if name == "submarine" else (0.6, 1.0, 1.5)
     times = [x for x in times if x <= t[-1] + 1e-9]
 
@@ -303,10 +326,10 @@ def heinrich(run, out, name, drop_target, mu, l0):
             ax.plot(x, eta, label=f"t = {ft:.2f} s")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("free surface y [m]")
-    s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}_surface.png"), draw_surface, size=(8, 3)))
+    s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}{tag}_surface.png"), draw_surface, size=(8, 3)))
     if l0 <= 0.01:  # the paper's Fig. 5 / Fig. 9: pressure at six instants
         instants = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5) if name == "submarine" else (0.5, 0.6, 0.7, 0.8, 1.0, 1.5)
-        s.figures.append(pressure_panels(run.dir, os.path.join(out, f"heinrich_{name}_{l0}_pressure.png"),
+        s.figures.append(pressure_panels(run.dir, os.path.join(out, f"heinrich_{name}_{l0}{tag}_pressure.png"),
                                          [x for x in instants if x <= t[-1] + 1e-9], l0))
     return s
 
@@ -360,13 +383,15 @@ def main():
     if not args.quick:
         runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=1.5"], run_root)
         runs["aer_0.01"] = Run("aer_0.01", "heinrich_subaerial/case.toml", ["time.end=1.5"], run_root)
+        runs["sub_0.01_cfl"] = Run("sub_0.01_cfl", "heinrich_submarine/case.toml",
+                                   ["time.end=1.6", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
     print(f"validate: {len(runs)} runs, {args.jobs} at a time{'' if args.quick else ' (full: this takes hours)'}",
           flush=True)
     t0 = time.time()
     if args.report_only:
         for r in runs.values():
-            r.ok = os.path.isfile(os.path.join(r.dir, "run.json"))
-            r.wall = r.info().get("wall_time_s", 0.0) if r.ok else 0.0
+            r.ok = os.path.isfile(os.path.join(r.dir, "series.pvd"))
+            r.wall = r.info().get("wall_time_s", float("nan")) if r.ok else 0.0
     with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         # the longest first
         order = [] if args.report_only else sorted(runs.values(), key=lambda r: ("heinrich" not in r.case, r.key))
@@ -387,6 +412,8 @@ def main():
     ]
     if not args.quick:
         builders += [lambda: heinrich(runs["sub_0.01"], out, "submarine", 0.49, 0.27, 0.01),
+                     lambda: heinrich(runs["sub_0.01_cfl"], out, "submarine", 0.49, 0.27, 0.01, "_cfl"),
+                     lambda: step_comparison(runs["sub_0.01"], runs["sub_0.01_cfl"], out),
                      lambda: heinrich(runs["aer_0.01"], out, "subaerial", 0.40, 0.36, 0.01)]
     for b in builders:
         try:
