@@ -242,11 +242,9 @@ def leaks(run_dir, body, l0):
 
 def body_polygon(run_dir):
     """The first body's polygon in the run's case.toml and its centroid."""
-    import re
-    with open(os.path.join(run_dir, "case.toml")) as f:
-        text = f.read()
-    body_table = text[text.index("[[bodies]]"):]
-    poly = np.array(eval(re.search(r"polygon = (\[ ?\[.*?\] ?\])", body_table).group(1)))
+    import tomllib
+    with open(os.path.join(run_dir, "case.toml"), "rb") as f:
+        poly = np.array(tomllib.load(f)["bodies"][0]["polygon"], float)
     x, y = poly[:, 0], poly[:, 1]
     xs, ys = np.roll(x, -1), np.roll(y, -1)
     c = x * ys - xs * y

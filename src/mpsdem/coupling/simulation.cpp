@@ -201,7 +201,7 @@ std::size_t Simulation<D>::remove_escaped_fluid() {
   std::vector<std::uint8_t> keep(ps.size(), 1);
   std::size_t gone = 0;
   for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
-    if ((ps.x[i].array() < domain_lo_.array()).any() || (ps.x[i].array() > domain_hi_.array()).any()) {
+    if (outside_domain(ps.x[i])) {
       keep[i] = 0;
       ++gone;
     }
@@ -245,7 +245,7 @@ void Simulation<D>::check_state() const {
   std::size_t out = n;
 #pragma omp parallel for reduction(min : out) schedule(static)
   for (std::size_t i = ps.fluid_begin; i < n; ++i) {
-    if ((ps.x[i].array() < domain_lo_.array()).any() || (ps.x[i].array() > domain_hi_.array()).any()) {
+    if (outside_domain(ps.x[i])) {
       out = std::min(out, i);
     }
   }

@@ -55,6 +55,9 @@ class Simulation {
   const NeighborSearch<D>& neighbors() const { return search_; }
   double n0() const { return fluid_.parameters().n0(); }
   const Vec<D>& domain_min() const { return domain_lo_; }
+  bool outside_domain(const Vec<D>& x) const {
+    return (x.array() < domain_lo_.array()).any() || (x.array() > domain_hi_.array()).any();
+  }
   const Vec<D>& domain_max() const { return domain_hi_; }
 
   const std::vector<RigidBody<D>>& bodies() const { return scene_.bodies; }
