@@ -41,10 +41,15 @@ def case_name(run):
     return m.group(1) if m else None
 
 
-def body_displacement(csv_path):
-    """(time, vertical drop of the centre of mass) of one bodies/<name>.csv [s, m]."""
+def release_time(run):
+    """The (first) body's bodies[].release_time [s]: the instant the paper calls t = 0."""
+    return case_value(run, "release_time", 0.0)
+
+
+def body_displacement(csv_path, t0=0.0):
+    """(time since t0, vertical drop of the centre of mass) of one bodies/<name>.csv [s, m]."""
     b = read_csv(csv_path)
-    return b["time"], b["y_m"][0] - b["y_m"]
+    return b["time"] - t0, b["y_m"][0] - b["y_m"]
 
 
 def free_surface_profile(frame, spacing, x_min=None, x_max=None):
@@ -63,11 +68,13 @@ def free_surface_profile(frame, spacing, x_min=None, x_max=None):
 
 
 def nearest_frames(run, times):
+    """(t, frame time since the release, path) of the frame nearest each instant t after the release."""
     frames = series_files(os.path.join(run, "series.pvd"))
+    t0 = release_time(run)
     out = []
     for t in times:
-        ft, path = min(frames, key=lambda f: abs(f[0] - t))
-        out.append((t, ft, path))
+        ft, path = min(frames, key=lambda f: abs(f[0] - t0 - t))
+        out.append((t, ft - t0, path))
     return out
 
 
@@ -98,7 +105,8 @@ def plot_slides(run, out_dir):
     written = []
     for csv_path in sorted(glob.glob(os.path.join(run, "bodies", "*.csv"))):
         body = os.path.splitext(os.path.basename(csv_path))[0]
-        t, drop = body_displacement(csv_path)
+        t0 = release_time(run)
+        t, drop = body_displacement(csv_path, t0)
         ref = read_csv(ref_files[0]) if ref_files else None
         fig, ax = plt.subplots(figsize=(6, 4))
         ax.plot(t, drop, "k-", lw=2, label=f"mpsdem ({body})")
@@ -106,7 +114,7 @@ def plot_slides(run, out_dir):
             ax.plot(ref["t"], ref[col], "--", lw=1, label=label)
         lo, hi = min(drop.min(), 0.0), max(drop.max(), 1e-3)
         ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.15 * (hi - lo))
-        ax.set_xlabel("t [s]")
+        ax.set_xlabel("t - release_time [s]" if t0 > 0 else "t [s]")
         ax.set_ylabel("vertical displacement of the centre of mass [m]")
         ax.set_title(name or run)
         ax.grid(alpha=0.3)
@@ -167,7 +175,7 @@ def plot_pressure_snapshots(run, out_dir, times, spacing):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("run", help="a run folder written by `mpsdem run`")
-    ap.add_argument("--times", type=float, nargs="+", default=[0.5, 1.0], help="instants [s] (nearest frame)")
+    ap.add_argument("--times", type=float, nargs="+", default=[0.5, 1.0], help="instants [s] after the release of the first body (bodies[].release_time), nearest frame")
     ap.add_argument("--no-snapshots", action="store_true", help="skip the pressure pictures")
     args = ap.parse_args()
     if not os.path.isfile(os.path.join(args.run, "series.pvd")):

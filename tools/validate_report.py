@@ -24,13 +24,14 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from mpsdem_csv import read_csv  # noqa: E402
 from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak  # noqa: E402
-from mpsdem_plot import free_surface_profile, nearest_frames  # noqa: E402
+from mpsdem_plot import free_surface_profile, nearest_frames, release_time  # noqa: E402
 from mpsdem_vtk import KIND_FLUID, read_vtp, series_files  # noqa: E402
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+STUDY_STEPS = ("5e-4", "2.5e-4", "1e-4")  # fixed fluid steps of the time-step study, the smallest last
 HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"]
 
 
@@ -255,15 +256,45 @@ def body_polygon(run_dir):
 def step_comparison(fixed, cfl, out):
     """The slide curve with a CFL-limited fluid step against the paper's fixed 1e-4 s."""
     a, b = fixed.csv("bodies/wedge.csv"), cfl.csv("bodies/wedge.csv")
-    t_end = min(a["time"][-1], b["time"][-1])
+    ta, tb = a["time"] - release_time(fixed.dir), b["time"] - release_time(cfl.dir)
+    t_end = min(ta[-1], tb[-1])
     t = np.linspace(0, t_end, 200)
-    da = np.interp(t, a["time"], a["y_m"][0] - a["y_m"])
-    db = np.interp(t, b["time"], b["y_m"][0] - b["y_m"])
+    da = np.interp(t, ta, a["y_m"][0] - a["y_m"])
+    db = np.interp(t, tb, b["y_m"][0] - b["y_m"])
     diff = np.abs(db - da).max() / da.max()
     s = Section("Heinrich submarine, l0 = 0.01 m: CFL-limited step against the fixed step", cfl,
                 f"Slide curve (drop of the centre of mass) with CFL 0.2, dt <= 5e-4 s against the paper's "
-                f"dt = 1e-4 s, compared for t <= {t_end:.2f} s. Target (performance issue): within 1 %.")
+                f"dt = 1e-4 s, compared for t <= {t_end:.2f} s after the release. Target (performance issue): within 1 %.")
     s.check("largest difference / largest drop", f"{100 * diff:.2f} %", "< 1 %", diff < 0.01)
+    return s
+
+
+def step_study(runs, out):
+    """The coarse submarine slide at several fluid steps: the drop of the centre of mass against time
+    after the release, each compared with the smallest step's."""
+    curves = []
+    for label, r in runs:
+        b = r.csv("bodies/wedge.csv")
+        curves.append((label, b["time"] - release_time(r.dir), b["y_m"][0] - b["y_m"]))
+    t_end = min(c[1][-1] for c in curves)
+    t = np.linspace(0, t_end, 200)
+    ref_label, ref_t, ref_d = curves[-1]
+    ref = np.interp(t, ref_t, ref_d)
+    s = Section("Heinrich submarine, l0 = 0.02 m: the slide against the fluid time step", runs[-1][1],
+                f"Fixed steps and the CFL step of the tests, `numerics.gamma_speed` = 100 m/s (the density term of "
+                f"eq. 8 as stiff at every step), compared with the smallest step ({ref_label}) for t <= {t_end:.2f} s "
+                "after the release. Target (performance issue): within 1 %.")
+    for label, tt, d in curves[:-1]:
+        diff = np.abs(np.interp(t, tt, d) - ref).max() / ref.max()
+        s.check(f"{label}: largest difference / largest drop", f"{100 * diff:.2f} %", "< 1 %", diff < 0.01)
+
+    def draw(ax):
+        for label, tt, d in curves:
+            ax.plot(tt, d, label=label)
+        ax.set_xlim(0, t_end)
+        ax.set_xlabel("t after the release [s]")
+        ax.set_ylabel("vertical drop of the centre of mass [m]")
+    s.figures.append(figure(os.path.join(out, "heinrich_submarine_0.02_steps.png"), draw))
     return s
 
 
@@ -273,7 +304,7 @@ def heinrich(run, out, name, drop_target, mu, l0, tag=""):
                 f"Wedge 0.5 m x 0.5 m, density 2000, mu = {mu}. Heinrich's measurements are not available: checked "
                 f"are the landing (lowest corner drop {drop_target} m within one l0), the DEM overlap (< 0.1 l0), "
                 "the no-drag bound, and the slide model fitted to the curve.")
-    t, drop = b["time"], b["y_m"][0] - b["y_m"]
+    t, drop = b["time"] - release_time(run.dir), b["y_m"][0] - b["y_m"]  # t = 0 at the release
     overlap = b["max_overlap_m"].max()
     low = lowest_corner(run.dir, b)
     corner_drop = low[0] - low
@@ -312,7 +343,8 @@ def heinrich(run, out, name, drop_target, mu, l0, tag=""):
         if name == "submarine":
             ax.plot(a["t"], a["vdrop_submerged_mu0.27_Cm1"], "--", label="analytic, no drag, Cm = 1")
         ax.set_ylim(0, 0.6)
-        ax.set_xlabel("t [s]")
+        ax.set_xlim(0, t[-1])
+        ax.set_xlabel("t after the release [s]")
         ax.set_ylabel("vertical drop of the centre of mass [m]")
     s.figures.append(figure(os.path.join(out, f"heinrich_{name}_{l0}{tag}_slide.png"), draw))
     times = (0.5, 1.0) if name == "submarine" else (0.6, 1.0, 1.5)
@@ -376,13 +408,17 @@ def main():
     }
     for e in (0.2, 0.5, 0.9):
         runs[f"rest_{e}"] = Run(f"rest_{e}", "restitution/case.toml", [f"dem.contacts[0].restitution={e}"], run_root)
-    runs["sub_0.02"] = Run("sub_0.02", "heinrich_submarine/case.toml", HEINRICH_COARSE + ["time.end=1.8"], run_root)
-    runs["aer_0.02"] = Run("aer_0.02", "heinrich_subaerial/case.toml", HEINRICH_COARSE + ["time.end=1.5"], run_root)
+    # Heinrich end times: the release (0.2 s, bodies[0].release_time) plus the slide.
+    runs["sub_0.02"] = Run("sub_0.02", "heinrich_submarine/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
+    runs["aer_0.02"] = Run("aer_0.02", "heinrich_subaerial/case.toml", HEINRICH_COARSE + ["time.end=1.7"], run_root)
     if not args.quick:
-        runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=1.5"], run_root)
-        runs["aer_0.01"] = Run("aer_0.01", "heinrich_subaerial/case.toml", ["time.end=1.5"], run_root)
+        for dt in STUDY_STEPS:
+            runs[f"sub_0.02_dt{dt}"] = Run(f"sub_0.02_dt{dt}", "heinrich_submarine/case.toml",
+                                           ["numerics.spacing=0.02", f"time.dt={dt}", "time.end=1.0"], run_root)
+        runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=1.7"], run_root)
+        runs["aer_0.01"] = Run("aer_0.01", "heinrich_subaerial/case.toml", ["time.end=1.7"], run_root)
         runs["sub_0.01_cfl"] = Run("sub_0.01_cfl", "heinrich_submarine/case.toml",
-                                   ["time.end=1.6", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
+                                   ["time.end=1.8", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
     print(f"validate: {len(runs)} runs, {args.jobs} at a time{'' if args.quick else ' (full: this takes hours)'}",
           flush=True)
     t0 = time.time()
@@ -412,6 +448,8 @@ def main():
         builders += [lambda: heinrich(runs["sub_0.01"], out, "submarine", 0.49, 0.27, 0.01),
                      lambda: heinrich(runs["sub_0.01_cfl"], out, "submarine", 0.49, 0.27, 0.01, "_cfl"),
                      lambda: step_comparison(runs["sub_0.01"], runs["sub_0.01_cfl"], out),
+                     lambda: step_study([("CFL 0.2, dt <= 5e-4 s", runs["sub_0.02"])] +
+                                        [(f"dt = {dt} s", runs[f"sub_0.02_dt{dt}"]) for dt in STUDY_STEPS], out),
                      lambda: heinrich(runs["aer_0.01"], out, "subaerial", 0.40, 0.36, 0.01)]
     for b in builders:
         try:

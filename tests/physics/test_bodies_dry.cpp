@@ -33,6 +33,23 @@ TEST(DryIncline, CoulombFrictionMatchesAnalytic) {
   }
 }
 
+// bodies[].release_time: held still until 0.1 s, then the analytic curve in t - 0.1.
+TEST(DryIncline, ReleaseTimeHoldsThenFollowsAnalytic) {
+  const auto ref = testing::read_reference("sliding_block_dry", "analytic_block_on_45deg_incline_coulomb.csv");
+  auto sim = testing::load_simulation<2>("sliding_block_dry", {"bodies[0].release_time=0.1", "time.end=0.4"});
+  const double y0 = sim.bodies()[0].state.position.y();
+  double moved_while_held = 0.0;
+  testing::run_until(sim, 0.4, [&](const Simulation<2>& s) {
+    if (s.time() <= 0.1 + 1e-9) moved_while_held = std::max(moved_while_held, std::abs(s.bodies()[0].state.position.y() - y0));
+  });
+  const double drop = y0 - sim.bodies()[0].state.position.y();
+  const double expected = testing::interpolate(ref.column("t"), ref.column("vdrop_dry_mu0.27"), 0.3);
+  std::printf("released at 0.1 s: moved %.2e m while held, drop at t = 0.4 s %.6f m, analytic at 0.3 s after release %.6f m\n",
+              moved_while_held, drop, expected);
+  EXPECT_EQ(moved_while_held, 0.0);
+  EXPECT_NEAR(drop, expected, 0.01 * expected);
+}
+
 TEST(DryIncline, StaysPutWhenFrictionExceedsSlope) {
   double speed = 0.0;
   const double drop = incline_drop(1.2, 0.3, speed);

@@ -84,11 +84,12 @@ void expect_landed(const SlideOutcome& o, double drop) {
   EXPECT_EQ(o.fluid_start, o.fluid_end);
 }
 
+// Times after the release at 0.2 s (the case's bodies[0].release_time).
 // Submerged: reaches the floor at about 1.2 s (drop 0.49 m), rocks on it and is at rest by 1.7 s.
-TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed(run_heinrich("heinrich_submarine", 1.8), 0.49); }
+TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed(run_heinrich("heinrich_submarine", 2.2), 0.49); }
 
 // Subaerial: enters the water at the surface and reaches the floor at about 0.55 s (drop 0.40 m).
-TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed(run_heinrich("heinrich_subaerial", 1.0), 0.40); }
+TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed(run_heinrich("heinrich_subaerial", 1.2), 0.40); }
 
 }  // namespace
 }  // namespace mpsdem

@@ -103,6 +103,9 @@ void Simulation<D>::step_bodies(double dt) {
   // and with the same steady state; it only lags load changes by about C rho_f V / M steps.
   relaxed_fluid_.resize(nb);
   std::vector<Wrench<D>> held(nb);
+  // A body before its release_time stays at rest (loads reported, pose and velocity kept).
+  std::vector<std::uint8_t> waiting(nb, 0);
+  for (std::size_t b = 0; b < nb; ++b) waiting[b] = time_ < spec.bodies[b].release_time - 1e-12;
   for (std::size_t b = 0; b < nb; ++b) {
     loads_[b] = BodyLoads<D>{};
     loads_[b].pressure = pressure[b];
@@ -113,12 +116,12 @@ void Simulation<D>::step_bodies(double dt) {
     const double c = spec.bodies[b].added_mass_coefficient * spec.mps.density;
     const double w = bodies[b].mass / (bodies[b].mass + c * bodies[b].volume);
     auto& r = relaxed_fluid_[b];
-    if (first_body_step_) {
+    if (first_body_step_ || waiting[b]) {
       // A body at rest starts with the fluid's load (buoyancy); one launched with a velocity starts
       // from none, so the launching impulse is shared with the fluid as by an added mass.
       r = bodies[b].state.velocity.norm() > 0.0 ? Wrench<D>{} : fluid;
     }
-    if (!first_body_step_ || bodies[b].state.velocity.norm() > 0.0) {
+    if ((!first_body_step_ && !waiting[b]) || bodies[b].state.velocity.norm() > 0.0) {
       r.force += w * (fluid.force - r.force);
       if constexpr (D == 2) {
         const double wr = bodies[b].inertia / (bodies[b].inertia + c * bodies[b].volume_inertia);
@@ -135,7 +138,9 @@ void Simulation<D>::step_bodies(double dt) {
   first_body_step_ = false;
   auto& dem = scene_.dem;
   if (dem.empty()) {
-    for (std::size_t b = 0; b < nb; ++b) bodies[b].integrate(held[b], dt);
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (!waiting[b]) bodies[b].integrate(held[b], dt);
+    }
   } else {
     const int n = std::max(1, static_cast<int>(std::ceil(dt / spec.dem.dt - 1e-9)));
     const double h = dt / n;
@@ -163,7 +168,7 @@ void Simulation<D>::step_bodies(double dt) {
         Wrench<D> total = held[b];
         total += fn[b];
         total += ft[b];
-        bodies[b].integrate(total, h);
+        if (!waiting[b]) bodies[b].integrate(total, h);
         loads_[b].contact_normal.force += fn[b].force / n;
         loads_[b].contact_normal.moment += fn[b].moment / n;
         loads_[b].contact_tangential.force += ft[b].force / n;

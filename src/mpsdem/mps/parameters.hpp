@@ -24,6 +24,9 @@ struct MpsParameters {
   double re_density = 2.1;         // influence radius for n, gradient, divergence, in l0
   double re_laplacian = 4.0;       // influence radius for the Laplacian, in l0
   double gamma = 0.01;             // weight of the density-deviation source in eq. 8
+  // > 0: gamma holds at dt = spacing / gamma_speed and scales as dt^2 at other steps, so that the
+  // stiffness of the density correction (gamma l0^2 / dt^2) does not depend on dt (theory.md).
+  double gamma_speed = 0.0;        // [m/s]
   double surface_density = 0.80;   // n/n0 below this: free surface
   double surface_check = 0.97;     // n/n0 below this: free surface if |F| > asymmetry * |F0|
   double surface_asymmetry = 0.9;
@@ -35,6 +38,13 @@ struct MpsParameters {
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
   int solver_max_iterations = 2000;
   int amg_reuse = 10;              // amg-cg: rebuild the AMG hierarchy every amg_reuse steps
+
+  // The weight of the density term of eq. 8 at a step dt.
+  double gamma_at(double dt) const {
+    if (gamma_speed <= 0.0) return gamma;
+    const double r = gamma_speed * dt / spacing;
+    return std::min(1.0, gamma * r * r);
+  }
 
   // Derived by finalize().
   Kernel w_density{0.0};

@@ -174,7 +174,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   double* a_vals = sys.a.valuePtr();
   sys.b.resize(static_cast<Eigen::Index>(slots));
   sys.x.resize(static_cast<Eigen::Index>(slots));
-  const PressureSource src{params.density, dt, params.gamma, params.n0()};
+  const PressureSource src{params.density, dt, params.gamma_at(dt), params.n0()};
 #pragma omp parallel
   {
     std::vector<int> mark(rows, -1);

@@ -334,7 +334,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   j["mps"] = {{"spacing_m", m.spacing}, {"re_density", m.re_density}, {"re_laplacian", m.re_laplacian},
               {"n0", m.density_constants.n0}, {"n0_laplacian", m.laplacian_constants.n0},
               {"lambda_m2", m.laplacian_constants.lambda}, {"f0", m.density_constants.f0},
-              {"gamma", m.gamma}};
+              {"gamma", m.gamma}, {"gamma_speed_m_s", m.gamma_speed}};
   j["solver"] = {{"name", m.pressure_solver}, {"tolerance", m.solver_tolerance},
                  {"amg_reuse", m.amg_reuse},
                  {"iterations_total", pr.ppe_iterations},

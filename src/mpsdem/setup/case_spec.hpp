@@ -45,6 +45,9 @@ struct BodySpec {
   // Stabilisation of the explicit fluid-body coupling: the fluid loads are relaxed with the weight
   // M / (M + C rho_f V) (docs/theory.md); C = added_mass_coefficient, 0 turns it off.
   double added_mass_coefficient = 2.0;
+  // Held at rest at its initial pose until this time [s] while the fluid settles around it (the
+  // gate of an experiment); 0 = free from the start.
+  double release_time = 0.0;
 };
 
 struct DemContactSpec {

@@ -130,6 +130,10 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   }
   m.gamma = t.number("gamma", 0.01);
   if (!(m.gamma >= 0.0 && m.gamma <= 1.0)) t.fail("gamma", fmt::format("must be in [0, 1] (got {})", m.gamma));
+  m.gamma_speed = t.number("gamma_speed", 0.0);
+  if (!(m.gamma_speed >= 0.0 && m.gamma_speed <= 1e6)) {
+    t.fail("gamma_speed", fmt::format("must be in [0, 1e6] m/s; 0 = gamma per step as in the paper (got {})", m.gamma_speed));
+  }
   m.pressure_operator = t.choice("pressure_operator", {"consistent", "laplacian"}, "consistent") == "consistent"
                             ? PressureOperator::Consistent
                             : PressureOperator::Laplacian;
@@ -328,7 +332,7 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
 }
 
 template <int D>
-BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t index) {
+BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t index, double end_time) {
   BodySpec<D> b;
   b.name = read_name(t, fmt::format("body{}", index), names);
   const std::string shape = t.choice("shape", {"polygon", "box"}, D == 2 ? "polygon" : "box");
@@ -394,6 +398,13 @@ BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t i
   b.added_mass_coefficient = t.number("added_mass_coefficient", 2.0);
   if (!(b.added_mass_coefficient >= 0.0 && b.added_mass_coefficient <= 100.0)) {
     t.fail("added_mass_coefficient", fmt::format("must be in [0, 100] (got {})", b.added_mass_coefficient));
+  }
+  b.release_time = t.number("release_time", 0.0);
+  if (!(b.release_time >= 0.0 && b.release_time < end_time)) {
+    t.fail("release_time", fmt::format("must be >= 0 and below time.end = {} s (got {})", end_time, b.release_time));
+  }
+  if (b.release_time > 0.0 && (b.velocity.norm() > 0.0 || angular_norm(b.angular_velocity) > 0.0)) {
+    t.fail("release_time", "a body held until its release starts at rest: remove 'velocity' and 'angular_velocity'");
   }
   t.finish();
   return b;
@@ -576,7 +587,7 @@ CaseSpec<D> read_case(const toml::table& root) {
   }
   auto bodies = top.tables("bodies");
   std::set<std::string> body_names;
-  for (std::size_t i = 0; i < bodies.size(); ++i) c.bodies.push_back(read_body<D>(bodies[i], body_names, i));
+  for (std::size_t i = 0; i < bodies.size(); ++i) c.bodies.push_back(read_body<D>(bodies[i], body_names, i, c.time.end));
   if (auto dem = top.optional_table("dem")) read_dem(*dem, c.dem, c.time.adaptive ? c.time.dt_max : c.time.dt);
   top.finish();
   check_fluid_inside_walls(c);
