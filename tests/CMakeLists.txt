@@ -26,8 +26,8 @@ mpsdem_run_tests(physics_tests physics physics)
 add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_bad_input.sh $<TARGET_FILE:mpsdem>)
 set_tests_properties(cli.bad_input PROPERTIES LABELS "cli")
 
-# Validation tests that miss their targets today (kept with the targets' tolerances): label
-# "heavy", out of the default suite (`ctest -L heavy`).
+# Validation runs too long for the default suite, and those that miss their targets today (kept
+# with the targets' tolerances): label "heavy", out of the default suite (`ctest -L heavy`).
 mpsdem_run_tests(validation_tests validation heavy)
 
 # Restart: stopped (after N steps, SIGTERM, SIGKILL) and resumed runs equal the uninterrupted run.
