@@ -40,6 +40,11 @@ void print_summary(const Scene<D>& scene) {
              m.laplacian_constants.lambda / (m.spacing * m.spacing));
   fmt::print("PPE         gamma = {}, solver {} (tolerance {:.1e}), negative pressure {}\n", m.gamma,
              m.pressure_solver, m.solver_tolerance, m.clamp_negative_pressure ? "clamped to 0" : "kept");
+  if (m.gamma_speed > 0.0) {
+    const double dt = c.time.adaptive ? c.time.dt_max : c.time.dt;
+    fmt::print("            gamma_speed = {} m/s: gamma holds at dt = {:.3g} s, {:.3g} at dt = {:.3g} s\n", m.gamma_speed,
+               m.spacing / m.gamma_speed, m.gamma_at(dt), dt);
+  }
   if (c.time.adaptive) {
     fmt::print("time        end {} s, CFL {} with dt <= {} s\n", c.time.end, c.time.cfl, c.time.dt_max);
   } else {
@@ -52,6 +57,7 @@ void print_summary(const Scene<D>& scene) {
     fmt::print("body        '{}': mass {:.6g} kg{}, {} particles, {} DEM particles, centre of mass ({:.6g})\n",
                body.name, body.mass, D == 2 ? " per metre" : "", body.end - body.begin, scene.dem_particles(b),
                fmt::join(body.state.position, ", "));
+    if (c.bodies[b].release_time > 0.0) fmt::print("            held at rest until t = {} s\n", c.bodies[b].release_time);
     if (scene.initial_shift[b].norm() > 0.0) {
       fmt::print("            moved out of contact overlap by ({:.4g}) m\n", fmt::join(scene.initial_shift[b], ", "));
     }

@@ -33,6 +33,13 @@ Simulation<D>::Simulation(Scene<D> scene)
   loads_.assign(scene_.bodies.size(), BodyLoads<D>{});
   dem_stats_.assign(scene_.bodies.size(), DemStats{});
 
+  warn_about_gamma();
+  for (const auto& b : scene_.spec.bodies) {
+    if (b.release_time >= scene_.spec.time.end) {
+      warnings_.push_back(fmt::format("body '{}' is held for the whole run (release_time {} s, time.end {} s)", b.name,
+                                      b.release_time, scene_.spec.time.end));
+    }
+  }
   // NUMERICS trap 3: the DEM step must resolve the contact period of a whole body pressed on with
   // all its DEM particles at once (at least 20 steps per period).
   const auto& dem = scene_.dem;
@@ -54,6 +61,24 @@ Simulation<D>::Simulation(Scene<D> scene)
           "particles in contact, k = {:.3g} N/m); at least 20 are needed: lower dem.dt",
           scene_.bodies[b].name, scene_.spec.dem.dt, per_period, period, n, k_max));
     }
+  }
+}
+
+template <int D>
+void Simulation<D>::warn_about_gamma() {
+  // With gamma_speed the weight of eq. 8's density term grows as dt^2: at the largest step it may
+  // exceed the range the mixed source is used in (0.01-0.1), where the density correction moves a
+  // squeezed particle by a large part of l0 in one step (seen: fluid pushed into a slide's wall
+  // layer at gamma 0.25).
+  const auto& m = scene_.spec.mps;
+  const auto& ts = scene_.spec.time;
+  const double dt = ts.adaptive ? ts.dt_max : ts.dt;
+  const double g = m.gamma_at(dt);
+  if (m.gamma_speed > 0.0 && g > kGammaAdvisory) {
+    warnings_.push_back(fmt::format(
+        "numerics.gamma_speed = {:g} m/s gives gamma = {:.3g} at the step {:.2e} s (above {:g}); a step of at "
+        "most {:.2e} s keeps it below",
+        m.gamma_speed, g, dt, kGammaAdvisory, std::sqrt(kGammaAdvisory / m.gamma) * m.spacing / m.gamma_speed));
   }
 }
 

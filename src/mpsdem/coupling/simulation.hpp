@@ -79,6 +79,8 @@ class Simulation {
 
  private:
   void step_bodies(double dt);
+  void warn_about_gamma();
+  static constexpr double kGammaAdvisory = 0.1;  // the weight of eq. 8's density term warned above
 
   Scene<D> scene_;
   FluidSolver<D> fluid_;

@@ -201,9 +201,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
 
   Simulation<D> sim(std::move(scene));
   const auto& spec = sim.spec();
-  if (opt.progress) {
-    for (const auto& w : sim.warnings()) fmt::print(stderr, "mpsdem: warning: {}\n", w);
-  }
+  for (const auto& w : sim.warnings()) fmt::print(stderr, "mpsdem: warning: {}\n", w);  // also with -q
   Outputs<D> out(sim, opt.out_dir);
   RunResult result;
   RunProgress pr;

@@ -332,7 +332,7 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
 }
 
 template <int D>
-BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t index, double end_time) {
+BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t index) {
   BodySpec<D> b;
   b.name = read_name(t, fmt::format("body{}", index), names);
   const std::string shape = t.choice("shape", {"polygon", "box"}, D == 2 ? "polygon" : "box");
@@ -400,8 +400,8 @@ BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t i
     t.fail("added_mass_coefficient", fmt::format("must be in [0, 100] (got {})", b.added_mass_coefficient));
   }
   b.release_time = t.number("release_time", 0.0);
-  if (!(b.release_time >= 0.0 && b.release_time < end_time)) {
-    t.fail("release_time", fmt::format("must be >= 0 and below time.end = {} s (got {})", end_time, b.release_time));
+  if (!(b.release_time >= 0.0 && b.release_time <= 1e6)) {
+    t.fail("release_time", fmt::format("must be in [0, 1e6] s (got {})", b.release_time));
   }
   if (b.release_time > 0.0 && (b.velocity.norm() > 0.0 || angular_norm(b.angular_velocity) > 0.0)) {
     t.fail("release_time", "a body held until its release starts at rest: remove 'velocity' and 'angular_velocity'");
@@ -587,7 +587,7 @@ CaseSpec<D> read_case(const toml::table& root) {
   }
   auto bodies = top.tables("bodies");
   std::set<std::string> body_names;
-  for (std::size_t i = 0; i < bodies.size(); ++i) c.bodies.push_back(read_body<D>(bodies[i], body_names, i, c.time.end));
+  for (std::size_t i = 0; i < bodies.size(); ++i) c.bodies.push_back(read_body<D>(bodies[i], body_names, i));
   if (auto dem = top.optional_table("dem")) read_dem(*dem, c.dem, c.time.adaptive ? c.time.dt_max : c.time.dt);
   top.finish();
   check_fluid_inside_walls(c);
