@@ -141,12 +141,15 @@ void Simulation<D>::step_bodies(double dt) {
     const double c = spec.bodies[b].added_mass_coefficient * spec.mps.density;
     const double w = bodies[b].mass / (bodies[b].mass + c * bodies[b].volume);
     auto& r = relaxed_fluid_[b];
-    if (first_body_step_ || waiting[b]) {
+    const bool launched = bodies[b].state.velocity.norm() > 0.0;
+    if (waiting[b]) {
+      r = fluid;  // held (at rest, as read_case requires): it is released with the load it carries
+    } else if (first_body_step_) {
       // A body at rest starts with the fluid's load (buoyancy); one launched with a velocity starts
       // from none, so the launching impulse is shared with the fluid as by an added mass.
-      r = bodies[b].state.velocity.norm() > 0.0 ? Wrench<D>{} : fluid;
+      r = launched ? Wrench<D>{} : fluid;
     }
-    if ((!first_body_step_ && !waiting[b]) || bodies[b].state.velocity.norm() > 0.0) {
+    if (!waiting[b] && (!first_body_step_ || launched)) {
       r.force += w * (fluid.force - r.force);
       if constexpr (D == 2) {
         const double wr = bodies[b].inertia / (bodies[b].inertia + c * bodies[b].volume_inertia);
