@@ -2,6 +2,7 @@
 rigid-slide equation of motion fitted to a simulated slide.
 
     from mpsdem_metrics import curve_errors, first_crossing, peak, surface_rms, fit_slide_model
+    from mpsdem_metrics import richardson
 """
 import numpy as np
 
@@ -62,6 +63,32 @@ def surface_rms(x_sim, eta_sim, x_ref, eta_ref):
     m = (x_ref >= x_sim.min()) & (x_ref <= x_sim.max())
     d = np.interp(x_ref[m], x_sim, eta_sim) - eta_ref[m]
     return float(np.sqrt(np.mean(d ** 2)))
+
+
+def richardson(coarse, medium, fine, ratio=2.0, safety=1.25):
+    """Observed order of convergence and Richardson extrapolation from three solutions on
+    spacings h, h/ratio, h/ratio^2 (scalars, or arrays sampled at the same points; arrays are
+    compared in the RMS norm). With e1 = |medium - coarse| and e2 = |fine - medium|:
+        p = log(e1 / e2) / log(ratio),   extrapolated = fine + (fine - medium) / (ratio^p - 1),
+        gci = safety |fine - medium| / (ratio^p - 1)   (Roache's grid convergence index of the fine
+                                                       solution, in the units of the solution).
+    A scalar sequence that is not monotone, or differences that do not shrink (e2 >= e1), has no
+    asymptotic order: p is NaN there and so are extrapolated and gci.
+    Returns dict: order, extrapolated, gci, e_coarse_medium, e_medium_fine."""
+    c, m, f = (np.asarray(v, float) for v in (coarse, medium, fine))
+    scalar = c.ndim == 0
+    norm = (lambda v: float(abs(v))) if scalar else (lambda v: float(np.sqrt(np.mean(v ** 2))))
+    e1, e2 = norm(m - c), norm(f - m)
+    nan = float("nan")
+    monotone = (m - c) * (f - m) > 0 if scalar else True
+    if not monotone or e2 == 0.0 or e2 >= e1:
+        ext = nan if scalar else np.full_like(f, nan)
+        return {"order": nan, "extrapolated": ext, "gci": nan, "e_coarse_medium": e1, "e_medium_fine": e2}
+    p = float(np.log(e1 / e2) / np.log(ratio))
+    k = ratio ** p - 1.0
+    ext = f + (f - m) / k
+    return {"order": p, "extrapolated": float(ext) if scalar else ext, "gci": safety * e2 / k,
+            "e_coarse_medium": e1, "e_medium_fine": e2}
 
 
 def slide_model(t, cm, cd, rho_s, rho_w, theta, mu, volume, frontal, length_max=np.inf):

@@ -23,9 +23,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from mpsdem_csv import read_csv  # noqa: E402
-from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak  # noqa: E402
+from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak, richardson  # noqa: E402
 from mpsdem_plot import free_surface_profile, nearest_frames, release_time  # noqa: E402
-from mpsdem_vtk import KIND_FLUID, read_vtp, series_files  # noqa: E402
+from mpsdem_vtk import KIND_FLUID, KIND_WALL, read_vtp, series_files  # noqa: E402
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
@@ -33,6 +33,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 STUDY_STEPS = ("5e-4", "2.5e-4", "1e-4")  # fixed fluid steps of the time-step study, the smallest last
 HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"]
+# Spacing convergence: each spacing half the last. The slide's step limit is l0 / 20 s (so that the
+# density term's gamma, 0.25, and the CFL number are the same at every spacing); the finest run
+# stops 1.0 s after the release.
+CONVERGENCE_SLIDE = (0.02, 0.01, 0.005)
+CONVERGENCE_DAM_BREAK = (0.0073, 0.00365, 0.001825)  # L/20, L/40, L/80
+
+
+def fmt_order(r):
+    """The observed order of a richardson() result, or why there is none."""
+    return f"{r['order']:.2f}" if np.isfinite(r["order"]) else "none (not converging monotonically)"
 
 
 class Run:
@@ -84,8 +94,10 @@ def figure(path, draw, size=(6, 4)):
 
 
 class Section:
-    def __init__(self, title, run, setup):
-        self.title, self.run, self.setup = title, run, setup
+    """One case of the report; run is the run it reproduces (others: more runs of a study)."""
+
+    def __init__(self, title, run, setup, others=()):
+        self.title, self.run, self.setup, self.others = title, run, setup, list(others)
         self.rows, self.figures, self.notes = [], [], []
 
     def check(self, quantity, value, target, passed):
@@ -100,19 +112,148 @@ class Section:
         out += ["", "| quantity | measured | target | result |", "|---|---|---|---|"]
         out += [f"| {q} | {v} | {t} | {r} |" for q, v, t, r in self.rows]
         out += [""] + self.notes
-        cmd = " ".join(shlex.quote(c) for c in self.run.command("build/mpsdem"))
-        info = self.run.info() if self.run.ok else {}
-        if self.run.ok and not info:
-            out.append("This run was stopped before its end (no run.json): the numbers cover the time it reached.")
-        particles = info.get("particles", {})
-        out += ["", f"Wall time {self.run.wall:.0f} s (1 thread). Particles {particles.get('total', '?')}; fluid "
-                f"{particles.get('fluid', '?')} at the start, {particles.get('fluid_at_end', '?')} at the end "
-                f"(mass {'conserved' if particles.get('fluid') == particles.get('fluid_at_end') else '**not conserved**'}).",
-                "", f"Reproduce: `{cmd}`", ""]
+        for run in [self.run] + self.others:
+            cmd = " ".join(shlex.quote(c) for c in run.command("build/mpsdem"))
+            info = run.info() if run.ok else {}
+            if run.ok and not info:
+                out.append("This run was stopped before its end (no run.json): the numbers cover the time it reached.")
+            particles = info.get("particles", {})
+            conserved = particles.get("fluid") == particles.get("fluid_at_end")
+            out += ["", f"Wall time {run.wall:.0f} s (1 thread). Particles {particles.get('total', '?')}; fluid "
+                    f"{particles.get('fluid', '?')} at the start, {particles.get('fluid_at_end', '?')} at the end "
+                    f"(mass {'conserved' if conserved else '**not conserved**'}).",
+                    "", f"Reproduce: `{cmd}`", ""]
         return "\n".join(out)
 
     def passed(self):
         return all(r != "**fail**" for _, _, _, r in self.rows)
+
+
+def hydrostatic(run, out, dim, width, depth, l0):
+    """Still water: floor pressure, layer-averaged profile and noise over the last quarter of the
+    run (from the frames, every 0.01 s; the C++ test samples every step), leaks, false surface flags."""
+    rho, g = 1000.0, 9.81
+    up = dim - 1
+    s = Section(f"Hydrostatic {'tank' if dim == 2 else 'box'}, {dim}D (`cases/hydrostatic_{dim}d`)", run,
+                f"{depth} m of still water, {width} m wide, l0 = {l0} m. Reference `rho g (H - y)`; the floor's wall "
+                "particles sit l0/2 below the floor, where `rho g (H + l0/2)` is due. Averages over the last quarter "
+                "of the run, from the frames.")
+    frames = series_files(os.path.join(run.dir, "series.pvd"))
+    t_end = frames[-1][0]
+    floor, layers, leaked, false_surface = [], {}, 0, 0
+    for t, path in frames:
+        f = read_vtp(path)
+        x, kind, p = f["points"], f["kind"], f["pressure"]
+        fl = kind == KIND_FLUID
+        xf = x[fl]
+        leaked += int(((xf[:, :up] <= 0) | (xf[:, :up] >= width)).any(axis=1).sum() + (xf[:, up] <= 0).sum())
+        false_surface += int((f["free_surface"][fl].astype(bool) & (xf[:, up] < depth - 3 * l0)).sum())
+        if t < 0.75 * t_end - 1e-9:
+            continue
+        middle = np.all((x[:, :up] > 0.3 * width) & (x[:, :up] < 0.7 * width), axis=1)
+        on_floor = (kind == KIND_WALL) & (np.abs(x[:, up] + 0.5 * l0) < 1e-9) & middle
+        floor.append(p[on_floor].mean())
+        for z, pz in zip(xf[:, up], p[fl]):
+            layers.setdefault(int(round(z / l0)), []).append((z, pz))
+    floor = np.array(floor) / (rho * g * (depth + 0.5 * l0))
+    z = np.array([np.mean([a for a, _ in v]) for _, v in sorted(layers.items())])
+    pz = np.array([np.mean([b for _, b in v]) for _, v in sorted(layers.items())])
+    exact = rho * g * (depth - z)
+    profile = float(np.sqrt(np.sum((pz - exact) ** 2) / np.sum(exact ** 2)))
+    s.check("floor wall pressure / rho g (H + l0/2)", f"{floor.mean():.4f}", "1 +- 0.02", abs(floor.mean() - 1) <= 0.02)
+    s.check("layer-averaged pressure profile, relative L2", f"{100 * profile:.2f} %", "< 3 %", profile < 0.03)
+    s.check("floor pressure noise, std / rho g H", f"{100 * floor.std():.2f} %", "", None)
+    s.check(f"fluid particles outside the tank / flagged free surface below the top two layers (in {len(frames)} "
+            "frames)", f"{leaked} / {false_surface}", "0 / 0", leaked == 0 and false_surface == 0)
+
+    def draw(ax):
+        ax.plot(pz / (rho * g * depth), z / depth, "o", ms=3, label="mpsdem, layer means")
+        ax.plot(1 - np.linspace(0, 1, 11), np.linspace(0, 1, 11), "k-", label="rho g (H - y)")
+        ax.set_xlabel("p / rho g H")
+        ax.set_ylabel("y / H")
+    s.figures.append(figure(os.path.join(out, f"hydrostatic_{dim}d_profile.png"), draw, size=(4.5, 4)))
+    return s
+
+
+def water_level(frame, x0, half, l0):
+    """Top of the water (highest fluid particle + l0/2) in the strip |x - x0| < half."""
+    x = frame["points"][frame["kind"] == KIND_FLUID]
+    return x[np.abs(x[:, 0] - x0) < half, 1].max() + 0.5 * l0
+
+
+def flotation(run, out, l0, h=0.1):
+    s = Section("Floating block, density 500 (`cases/floating_block`)", run,
+                f"A {h} m square block of density 500 released 2 cm above its equilibrium; the submerged depth "
+                "(water level away from the block minus the block's bottom) averaged over t >= 1 s. Target: half "
+                "the height within one l0.")
+    b = run.csv("bodies/block.csv")
+    drafts = []
+    for t, path in series_files(os.path.join(run.dir, "series.pvd")):
+        if t < 1.0:
+            continue
+        f = read_vtp(path)
+        level = 0.5 * (water_level(f, 0.12, 0.05, l0) + water_level(f, 0.48, 0.05, l0))
+        drafts.append(level - (np.interp(t, b["time"], b["y_m"]) - 0.5 * h))
+    draft = float(np.mean(drafts))
+    s.check("submerged depth", f"{draft:.4f} m ({(draft - 0.5 * h) / l0:+.2f} l0 from half)", f"{0.5 * h} m +- {l0}",
+            abs(draft - 0.5 * h) <= l0)
+
+    def draw(ax):
+        ax.plot(b["time"], b["y_m"], "k-", label="centre of mass")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("y [m]")
+    s.figures.append(figure(os.path.join(out, "floating_block_500.png"), draw))
+    return s
+
+
+def block_on_floor(run, out):
+    weight = (2000.0 - 1000.0) * 9.81 * 0.1 * 0.05
+    s = Section("Block resting on the floor under water (`cases/block_on_floor`)", run,
+                "A 0.1 m x 0.05 m block of density 2000 on the floor under 0.2 m of still water (NUMERICS trap 1): "
+                f"its mean contact force over 0.3 s <= t <= 0.4 s against its submerged weight {weight:.2f} N/m.")
+    b = run.csv("bodies/block.csv")
+    m = (b["time"] >= 0.3) & (b["time"] <= 0.4)
+    force = float(b["Fy_contact_normal_N"][m].mean())
+    err = (force - weight) / weight
+    s.check("mean contact force / submerged weight - 1", f"{100 * err:+.1f} % ({force:.2f} N/m)", "within 2 %",
+            abs(err) <= 0.02)
+
+    def draw(ax):
+        ax.plot(b["time"], b["Fy_contact_normal_N"], "k-", lw=0.5, label="contact, normal (y)")
+        ax.axhline(weight, color="r", ls="--", label="(rho_s - rho_w) g V")
+        ax.set_ylim(0, 3 * weight)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("force [N/m]")
+    s.figures.append(figure(os.path.join(out, "block_on_floor_force.png"), draw))
+    return s
+
+
+def qiu(run, out):
+    l0 = 0.002
+    s = Section("Rising block, Qiu et al. 2017 (`cases/floating_block/qiu2017.toml`)", run,
+                "A block of density 800.5 released on the floor of a 0.052 m deep tank rises, overshoots and settles. "
+                "Target: the mean centre height for t > 1.2 s within one l0 of the reference's 0.0448 m (which keeps "
+                "the water level at 0.052 m; with the water volume conserved the level drops as the block surfaces, "
+                "and the equilibrium is 0.0432 m).")
+    b = run.csv("bodies/block.csv")
+    r = ref("floating_block", "qiu2017_floating_block_rising_ycm.csv")
+    mean = float(b["y_m"][b["time"] > 1.2].mean())
+    top, t_top = peak(b["time"], b["y_m"])
+    s.check("equilibrium centre height (mean, t > 1.2 s)", f"{mean:.4f} m ({(mean - 0.0448) / l0:+.2f} l0)",
+            f"0.0448 m +- {l0}", abs(mean - 0.0448) <= l0)
+    r_top, r_t_top = peak(r["t"], r["y_cm"])
+    s.check("first overshoot: highest centre height, time", f"{top:.4f} m at {t_top:.2f} s",
+            f"digitised: {r_top:.4f} m at {r_t_top:.2f} s", None)
+    e = curve_errors(b["time"], b["y_m"], r["t"], r["y_cm"], relative=False)
+    s.check("RMS difference from the digitised curve", f"{1000 * e['rms']:.2f} mm", "", None)
+
+    def draw(ax):
+        ax.plot(b["time"], b["y_m"], "k-", label="mpsdem")
+        ax.plot(r["t"], r["y_cm"], "o", ms=3, label="Qiu et al. 2017, digitised")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("centre height [m]")
+    s.figures.append(figure(os.path.join(out, "qiu2017_rising_block.png"), draw))
+    return s
 
 
 def dam_break(run, out):
@@ -298,6 +439,124 @@ def step_study(runs, out):
     return s
 
 
+def slide_convergence(runs, out):
+    """The submarine slide and its free surface at three spacings: observed order and Richardson
+    extrapolation (tools/mpsdem_metrics.richardson)."""
+    spacings = [h for h, _ in runs]
+    curves = []
+    for h, r in runs:
+        b = r.csv("bodies/wedge.csv")
+        curves.append((b["time"] - release_time(r.dir), b["y_m"][0] - b["y_m"]))
+    t_end = min(tt[-1] for tt, _ in curves)
+    t = np.linspace(0.0, t_end, 201)
+    drops = [np.interp(t, tt, d) for tt, d in curves]
+    label = " / ".join(f"{h:g}" for h in spacings)
+    s = Section(f"Heinrich submarine slide: convergence in the spacing (l0 = {label} m)", runs[-1][1],
+                f"The slide (drop of the centre of mass) and the free surface at l0 = {label} m, CFL 0.2 with the "
+                "step at most l0 / 20 s, so that gamma (0.25 with `gamma_speed` = 100 m/s) and the CFL number are "
+                f"the same at every spacing; compared for t <= {t_end:.2f} s after the release. Observed order "
+                "p = log(e1 / e2) / log 2 from the differences e1 (coarse - medium) and e2 (medium - fine), "
+                "Richardson estimate fine + (fine - medium) / (2^p - 1), and Roache's grid convergence index "
+                "GCI = 1.25 e2 / (2^p - 1) of the finest run. Reported numbers: no tolerance is set.",
+                others=[r for _, r in runs[:-1]])
+    whole = richardson(*drops)
+    s.check("slide curve: RMS differences e1 / e2", f"{1000 * whole['e_coarse_medium']:.1f} / "
+            f"{1000 * whole['e_medium_fine']:.1f} mm", "", None)
+    s.check("slide curve: observed order", fmt_order(whole), "", None)
+    if np.isfinite(whole["order"]):
+        s.check("slide curve: GCI of the finest run (RMS)", f"{1000 * whole['gci']:.1f} mm", "", None)
+    for instant in (0.25, 0.5, 0.75, 1.0):
+        if instant > t_end + 1e-9:
+            continue
+        values = [float(np.interp(instant, t, d)) for d in drops]
+        r = richardson(*values)
+        extra = (f"; p = {r['order']:.2f}, extrapolated {r['extrapolated']:.4f} m, GCI {r['gci']:.4f} m"
+                 if np.isfinite(r["order"]) else "; not monotone: no order")
+        s.check(f"drop at t = {instant} s after the release", " / ".join(f"{v:.4f}" for v in values) + " m" + extra,
+                "", None)
+
+    def draw(ax):
+        for h, d in zip(spacings, drops):
+            ax.plot(t, d, label=f"l0 = {h:g} m")
+        if np.isfinite(whole["order"]):
+            ax.plot(t, whole["extrapolated"], "k--", label=f"Richardson (p = {whole['order']:.2f})")
+        ax.set_xlabel("t after the release [s]")
+        ax.set_ylabel("vertical drop of the centre of mass [m]")
+    s.figures.append(figure(os.path.join(out, "convergence_heinrich_submarine_slide.png"), draw))
+
+    instant = 1.0
+    if t_end + 1e-9 >= instant:
+        x = np.arange(0.1, 3.9, 0.02)
+        etas = []
+        for h, r in runs:
+            (_, ft, path), = nearest_frames(r.dir, [instant])
+            xs, eta = free_surface_profile(read_vtp(path), h)
+            ok = np.isfinite(eta)
+            etas.append(np.interp(x, xs[ok], eta[ok]))
+        surf = richardson(*etas)
+        s.check(f"free surface at t = {instant} s: RMS differences e1 / e2 over 0.1 <= x <= 3.9 m",
+                f"{1000 * surf['e_coarse_medium']:.1f} / {1000 * surf['e_medium_fine']:.1f} mm", "", None)
+        s.check(f"free surface at t = {instant} s: observed order", fmt_order(surf), "", None)
+        if np.isfinite(surf["order"]):
+            s.check(f"free surface at t = {instant} s: GCI of the finest run (RMS)", f"{1000 * surf['gci']:.1f} mm",
+                    "", None)
+
+        def draw_surface(ax):
+            for h, eta in zip(spacings, etas):
+                ax.plot(x, eta, label=f"l0 = {h:g} m")
+            if np.isfinite(surf["order"]):
+                ax.plot(x, surf["extrapolated"], "k--", label="Richardson")
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel(f"free surface y at t = {instant} s [m]")
+        s.figures.append(figure(os.path.join(out, "convergence_heinrich_submarine_surface.png"), draw_surface,
+                                size=(8, 3)))
+    return s
+
+
+def dam_break_convergence(runs, out):
+    """The dam-break front at three spacings, against Martin & Moyce and between the spacings."""
+    L, g = 0.146, 9.81
+    T = np.linspace(0.0, 3.0, 151)
+    fronts = []
+    for h, r in runs:
+        f = r.csv("probes/front.csv")
+        fronts.append(np.interp(T, f["time"] * np.sqrt(2 * g / L), (f["front_m"] - 0.5 * h) / L))
+    labels = " / ".join(f"L/{L / h:.0f}" for h, _ in runs)
+    s = Section(f"Dam break: convergence in the spacing ({labels})", runs[-1][1],
+                f"The front Z(T) of `cases/dam_break_2d` at l0 = {labels} (CFL 0.2), for T <= 3: against Martin & "
+                "Moyce at each spacing, and between the spacings (observed order and Richardson estimate as in the "
+                "slide's study). Reported numbers: the 10 % target is the dam-break section's.",
+                others=[r for _, r in runs[:-1]])
+    mm = ref("dam_break_2d", "martin_moyce_1952_surge_front_a225in_n2eq2.csv")
+    for (h, _), z in zip(runs, fronts):
+        e = curve_errors(T, z, mm["T"], mm["value"], window=(1e-9, 3.0))
+        s.check(f"l0 = L/{L / h:.0f}: max error against Martin & Moyce (T <= 3)",
+                f"{100 * e['max']:.1f} % at T = {e['t_max']:.2f}", "", None)
+    whole = richardson(*fronts)
+    s.check("front Z(T): RMS differences e1 / e2", f"{whole['e_coarse_medium']:.4f} / {whole['e_medium_fine']:.4f}",
+            "", None)
+    s.check("front Z(T): observed order", fmt_order(whole), "", None)
+    for instant in (1.0, 2.0, 3.0):
+        values = [float(np.interp(instant, T, z)) for z in fronts]
+        r = richardson(*values)
+        extra = f"; p = {r['order']:.2f}, extrapolated {r['extrapolated']:.3f}" if np.isfinite(r["order"]) else \
+            "; not monotone: no order"
+        s.check(f"Z at T = {instant}", " / ".join(f"{v:.3f}" for v in values) + extra, "", None)
+
+    def draw(ax):
+        for (h, _), z in zip(runs, fronts):
+            ax.plot(T, z, label=f"l0 = L/{L / h:.0f}")
+        if np.isfinite(whole["order"]):
+            ax.plot(T, whole["extrapolated"], "k--", label="Richardson")
+        ax.plot(mm["T"], mm["value"], "ks", label="Martin & Moyce 1952")
+        ax.set_xlim(0, 3.2)
+        ax.set_ylim(1, 4)
+        ax.set_xlabel("T = t sqrt(2g/L)")
+        ax.set_ylabel("Z = front / L")
+    s.figures.append(figure(os.path.join(out, "convergence_dam_break_front.png"), draw))
+    return s
+
+
 def heinrich(run, out, name, drop_target, mu, l0, tag=""):
     b = run.csv("bodies/wedge.csv")
     s = Section(f"Heinrich (1992) {name} slide, l0 = {l0} m{' (CFL step)' if tag else ''} (`cases/heinrich_{name}`)", run,
@@ -392,10 +651,12 @@ def main():
     ap.add_argument("--quick", action="store_true", help="test-suite spacings only (about 15 minutes)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--mpsdem", default=os.path.join(ROOT, "build", "mpsdem"))
-    ap.add_argument("--out", default=os.path.join(ROOT, "validation", "report"))
+    ap.add_argument("--convergence", action="store_true",
+                    help="only the spacing convergence study (about 1.5 hours), into validation/report/convergence")
+    ap.add_argument("--out", default=None, help="report folder (default validation/report, or its convergence/)")
     ap.add_argument("--report-only", action="store_true", help="rebuild the report from the runs already in validation/runs")
     args = ap.parse_args()
-    out = args.out
+    out = args.out or os.path.join(ROOT, "validation", "report", *(["convergence"] if args.convergence else []))
     os.makedirs(out, exist_ok=True)
     run_root = os.path.join(ROOT, "validation", "runs")
     runs = {
@@ -406,6 +667,11 @@ def main():
         "dry_027": Run("dry_027", "sliding_block_dry/case.toml", ["dem.contacts[0].friction=0.27"], run_root),
         "dry_036": Run("dry_036", "sliding_block_dry/case.toml", ["dem.contacts[0].friction=0.36"], run_root),
     }
+    runs["hydro_2d"] = Run("hydro_2d", "hydrostatic_2d/case.toml", ["output.interval=0.01"], run_root)
+    runs["hydro_3d"] = Run("hydro_3d", "hydrostatic_3d/case.toml", ["output.interval=0.01"], run_root)
+    runs["float_500"] = Run("float_500", "floating_block/case.toml", ["numerics.spacing=0.01", "time.end=1.5",
+                                                                     "output.interval=0.02"], run_root)
+    runs["block_floor"] = Run("block_floor", "block_on_floor/case.toml", [], run_root)
     for e in (0.2, 0.5, 0.9):
         runs[f"rest_{e}"] = Run(f"rest_{e}", "restitution/case.toml", [f"dem.contacts[0].restitution={e}"], run_root)
     # Heinrich end times: the release (0.2 s, bodies[0].release_time) plus the slide.
@@ -415,11 +681,26 @@ def main():
         for dt in STUDY_STEPS:
             runs[f"sub_0.02_dt{dt}"] = Run(f"sub_0.02_dt{dt}", "heinrich_submarine/case.toml",
                                            ["numerics.spacing=0.02", f"time.dt={dt}", "time.end=1.0"], run_root)
+        runs["qiu"] = Run("qiu", "floating_block/qiu2017.toml", [], run_root)
         runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=1.7"], run_root)
         runs["aer_0.01"] = Run("aer_0.01", "heinrich_subaerial/case.toml", ["time.end=1.7"], run_root)
         runs["sub_0.01_cfl"] = Run("sub_0.01_cfl", "heinrich_submarine/case.toml",
                                    ["time.end=1.8", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
-    print(f"validate: {len(runs)} runs, {args.jobs} at a time{'' if args.quick else ' (full: this takes hours)'}",
+    convergence = {}
+    if args.convergence or not args.quick:
+        for h in CONVERGENCE_SLIDE:
+            convergence[f"conv_sub_{h:g}"] = (h, Run(f"conv_sub_{h:g}", "heinrich_submarine/case.toml",
+                                                     [f"numerics.spacing={h:g}", "time.dt=", "time.cfl=0.2",
+                                                      f"time.dt_max={h / 20:g}", "time.end=1.2"], run_root))
+        for h in CONVERGENCE_DAM_BREAK:
+            convergence[f"conv_dam_{h:g}"] = (h, Run(f"conv_dam_{h:g}", "dam_break_2d/case.toml",
+                                                     [f"numerics.spacing={h:g}", "time.end=0.28",
+                                                      "output.interval=0.14"], run_root))
+    if args.convergence:
+        runs = {}
+    runs.update({key: r for key, (_, r) in convergence.items()})
+    full = "" if args.quick else " (this takes hours)"
+    print(f"validate: {len(runs)} runs, {args.jobs} at a time{full}",
           flush=True)
     t0 = time.time()
     if args.report_only:
@@ -436,16 +717,25 @@ def main():
             if not r.ok:
                 print(r.log[-2000:])
     sections = []
-    builders = [
+    builders = [] if args.convergence else [
+        lambda: hydrostatic(runs["hydro_2d"], out, 2, 0.5, 0.5, 0.01),
+        lambda: hydrostatic(runs["hydro_3d"], out, 3, 0.1, 0.1, 0.01),
         lambda: dam_break(runs["dam_break"], out),
         lambda: lobovsky(runs["lobovsky"], out),
         lambda: dry_incline([runs["dry_027"], runs["dry_036"]], out),
         lambda: restitution([runs[f"rest_{e}"] for e in (0.2, 0.5, 0.9)], out),
+        lambda: flotation(runs["float_500"], out, 0.01),
+        lambda: block_on_floor(runs["block_floor"], out),
         lambda: heinrich(runs["sub_0.02"], out, "submarine", 0.49, 0.27, 0.02),
         lambda: heinrich(runs["aer_0.02"], out, "subaerial", 0.40, 0.36, 0.02),
     ]
-    if not args.quick:
-        builders += [lambda: heinrich(runs["sub_0.01"], out, "submarine", 0.49, 0.27, 0.01),
+    if convergence:
+        builders += [lambda: slide_convergence([convergence[f"conv_sub_{h:g}"] for h in CONVERGENCE_SLIDE], out),
+                     lambda: dam_break_convergence([convergence[f"conv_dam_{h:g}"] for h in CONVERGENCE_DAM_BREAK],
+                                                   out)]
+    if not args.quick and not args.convergence:
+        builders += [lambda: qiu(runs["qiu"], out),
+                     lambda: heinrich(runs["sub_0.01"], out, "submarine", 0.49, 0.27, 0.01),
                      lambda: heinrich(runs["sub_0.01_cfl"], out, "submarine", 0.49, 0.27, 0.01, "_cfl"),
                      lambda: step_comparison(runs["sub_0.01"], runs["sub_0.01_cfl"], out),
                      lambda: step_study([("CFL 0.2, dt <= 5e-4 s", runs["sub_0.02"])] +
@@ -457,7 +747,7 @@ def main():
         except Exception as e:  # a failed run or a missing file: the report says so
             print(f"validate: a section could not be built: {e!r}")
     head = ["# Validation report", "",
-            f"Generated by `scripts/validate{' --quick' if args.quick else ''}` on {time.strftime('%Y-%m-%d %H:%M')} "
+            f"Generated by `scripts/validate{' --quick' if args.quick else ''}{' --convergence' if args.convergence else ''}` on {time.strftime('%Y-%m-%d %H:%M')} "
             f"({os.cpu_count()} cores, each case on one thread). Numbers of the C++ tests (tests/physics) use the "
             "same settings; the tests' own output is in `ctest -V`.", "",
             "| case | result |", "|---|---|"]

@@ -6,7 +6,8 @@ import unittest
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
-from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak, slide_model, surface_rms  # noqa: E402
+from mpsdem_metrics import (curve_errors, first_crossing, fit_slide_model, peak, richardson, slide_model,  # noqa: E402
+                            surface_rms)
 
 
 class CurveErrors(unittest.TestCase):
@@ -54,6 +55,30 @@ class Events(unittest.TestCase):
     def test_surface_rms(self):
         x = np.linspace(0, 4, 81)
         self.assertAlmostEqual(surface_rms(x, 1 + 0.02 + 0 * x, x, 1 + 0 * x), 0.02, places=12)
+
+
+class Richardson(unittest.TestCase):
+    def test_second_order_scalar(self):
+        # f(h) = 1 + 3 h^2 at h = 0.4, 0.2, 0.1: order 2, limit 1
+        r = richardson(*(1 + 3 * h ** 2 for h in (0.4, 0.2, 0.1)))
+        self.assertAlmostEqual(r["order"], 2.0, places=12)
+        self.assertAlmostEqual(r["extrapolated"], 1.0, places=12)
+        self.assertAlmostEqual(r["gci"], 1.25 * 3 * (0.04 - 0.01) / 3, places=12)
+
+    def test_first_order_curve(self):
+        x = np.linspace(0, 1, 50)
+        exact = np.sin(3 * x)
+        sols = [exact + h * np.cos(x) for h in (0.08, 0.04, 0.02)]
+        r = richardson(*sols)
+        self.assertAlmostEqual(r["order"], 1.0, places=12)
+        np.testing.assert_allclose(r["extrapolated"], exact, atol=1e-12)
+
+    def test_no_order_when_not_converging(self):
+        self.assertTrue(np.isnan(richardson(1.0, 1.2, 1.1)["order"]))  # oscillating
+        self.assertTrue(np.isnan(richardson(1.0, 1.1, 1.3)["order"]))  # growing differences
+        r = richardson(np.zeros(3), np.ones(3), 3 * np.ones(3))
+        self.assertTrue(np.isnan(r["order"]))
+        self.assertTrue(np.all(np.isnan(r["extrapolated"])))
 
 
 class SlideModel(unittest.TestCase):
