@@ -82,6 +82,18 @@ def ref(case, name):
     return read_csv(os.path.join(ROOT, "cases", case, "reference", name))
 
 
+def tolerance(case, key):
+    """The target of [key] in cases/<case>/reference/tolerances.toml (the C++ tests read the same file)."""
+    import tomllib
+    with open(os.path.join(ROOT, "cases", case, "reference", "tolerances.toml"), "rb") as f:
+        return float(tomllib.load(f)[key]["target"])
+
+
+def pct(x):
+    """A tolerance as a percentage for the report's target column."""
+    return f"{100 * x:g} %"
+
+
 def figure(path, draw, size=(6, 4)):
     fig, ax = plt.subplots(figsize=size)
     draw(ax)
@@ -160,8 +172,10 @@ def hydrostatic(run, out, dim, width, depth, l0):
     pz = np.array([np.mean([b for _, b in v]) for _, v in sorted(layers.items())])
     exact = rho * g * (depth - z)
     profile = float(np.sqrt(np.sum((pz - exact) ** 2) / np.sum(exact ** 2)))
-    s.check("floor wall pressure / rho g (H + l0/2)", f"{floor.mean():.4f}", "1 +- 0.02", abs(floor.mean() - 1) <= 0.02)
-    s.check("layer-averaged pressure profile, relative L2", f"{100 * profile:.2f} %", "< 3 %", profile < 0.03)
+    case = f"hydrostatic_{dim}d"
+    tf, tp = tolerance(case, "floor_pressure"), tolerance(case, "profile")
+    s.check("floor wall pressure / rho g (H + l0/2)", f"{floor.mean():.4f}", f"1 +- {tf:g}", abs(floor.mean() - 1) <= tf)
+    s.check("layer-averaged pressure profile, relative L2", f"{100 * profile:.2f} %", f"< {pct(tp)}", profile < tp)
     s.check("floor pressure noise, std / rho g H", f"{100 * floor.std():.2f} %", "", None)
     s.check(f"fluid particles outside the tank / flagged free surface below the top two layers (in {len(frames)} "
             "frames)", f"{leaked} / {false_surface}", "0 / 0", leaked == 0 and false_surface == 0)
@@ -195,8 +209,9 @@ def flotation(run, out, l0, h=0.1):
         level = 0.5 * (water_level(f, 0.12, 0.05, l0) + water_level(f, 0.48, 0.05, l0))
         drafts.append(level - (np.interp(t, b["time"], b["y_m"]) - 0.5 * h))
     draft = float(np.mean(drafts))
-    s.check("submerged depth", f"{draft:.4f} m ({(draft - 0.5 * h) / l0:+.2f} l0 from half)", f"{0.5 * h} m +- {l0}",
-            abs(draft - 0.5 * h) <= l0)
+    tol = tolerance("floating_block", "draft") * l0
+    s.check("submerged depth", f"{draft:.4f} m ({(draft - 0.5 * h) / l0:+.2f} l0 from half)", f"{0.5 * h} m +- {tol:g}",
+            abs(draft - 0.5 * h) <= tol)
 
     def draw(ax):
         ax.plot(b["time"], b["y_m"], "k-", label="centre of mass")
@@ -215,8 +230,9 @@ def block_on_floor(run, out):
     m = (b["time"] >= 0.3) & (b["time"] <= 0.4)
     force = float(b["Fy_contact_normal_N"][m].mean())
     err = (force - weight) / weight
-    s.check("mean contact force / submerged weight - 1", f"{100 * err:+.1f} % ({force:.2f} N/m)", "within 2 %",
-            abs(err) <= 0.02)
+    tol = tolerance("block_on_floor", "contact_force")
+    s.check("mean contact force / submerged weight - 1", f"{100 * err:+.1f} % ({force:.2f} N/m)", f"within {pct(tol)}",
+            abs(err) <= tol)
 
     def draw(ax):
         ax.plot(b["time"], b["Fy_contact_normal_N"], "k-", lw=0.5, label="contact, normal (y)")
@@ -239,8 +255,9 @@ def qiu(run, out):
     r = ref("floating_block", "qiu2017_floating_block_rising_ycm.csv")
     mean = float(b["y_m"][b["time"] > 1.2].mean())
     top, t_top = peak(b["time"], b["y_m"])
+    tol = tolerance("floating_block", "qiu_equilibrium") * l0
     s.check("equilibrium centre height (mean, t > 1.2 s)", f"{mean:.4f} m ({(mean - 0.0448) / l0:+.2f} l0)",
-            f"0.0448 m +- {l0}", abs(mean - 0.0448) <= l0)
+            f"0.0448 m +- {tol:g}", abs(mean - 0.0448) <= tol)
     r_top, r_t_top = peak(r["t"], r["y_cm"])
     s.check("first overshoot: highest centre height, time", f"{top:.4f} m at {t_top:.2f} s",
             f"digitised: {r_top:.4f} m at {r_t_top:.2f} s", None)
@@ -260,15 +277,17 @@ def dam_break(run, out):
     L, g, l0 = 0.146, 9.81, 0.0073
     s = Section("Dam break, Martin & Moyce / Koshizuka & Oka (`cases/dam_break_2d`)", run,
                 f"Column L = {L} m wide, 2L high; l0 = L/20; front = largest fluid x (the test's definition: the "
-                "probe's value minus l0/2). Target: within 10 % of Martin & Moyce for T <= 3.")
+                f"probe's value minus l0/2). Target: within {pct(tolerance('dam_break_2d', 'front_martin_moyce'))} of "
+                "Martin & Moyce for T <= 3.")
     f = run.csv("probes/front.csv")
     T, Z = f["time"] * np.sqrt(2 * g / L), (f["front_m"] - 0.5 * l0) / L
     mm = ref("dam_break_2d", "martin_moyce_1952_surge_front_a225in_n2eq2.csv")
     ko = ref("dam_break_2d", "koshizuka_oka_1996_surge_front_experiment.csv")
-    for name, r, target in (("Martin & Moyce", mm, 0.10), ("Koshizuka & Oka", ko, 0.10)):
+    for name, r, key in (("Martin & Moyce", mm, "front_martin_moyce"), ("Koshizuka & Oka", ko, "front_koshizuka_oka")):
         e = curve_errors(T, Z, r["T"], r["value"], window=(1e-9, 3.0))
+        target = tolerance("dam_break_2d", key)
         s.check(f"front vs {name}: max relative error (T <= 3)", f"{100 * e['max']:.1f} % at T = {e['t_max']:.2f}",
-                "< 10 %", e["max"] < target)
+                f"< {pct(target)}", e["max"] < target)
         s.check(f"front vs {name}: RMS relative error", f"{100 * e['rms']:.1f} %", "", None)
 
     def draw(ax):
@@ -291,8 +310,9 @@ def lobovsky(run, out):
     T, P = p["time"] * np.sqrt(g / H), p[[k for k in p if k != "time"][0]] / (rho * g * H)
     r = ref("dam_break_lobovsky_2d", "lobovsky_2014_H300_sensor1_z3mm.csv")
     ts, tr = first_crossing(T, P, 0.5, interpolate=False), first_crossing(r["T"], r["value"], 0.5, interpolate=False)
-    s.check("impact arrival T", f"{ts:.3f} (measured {tr:.3f}, {100 * (ts - tr) / tr:+.1f} %)", "within 10 %",
-            abs(ts - tr) < 0.10 * tr)
+    tol = tolerance("dam_break_lobovsky_2d", "impact_arrival")
+    s.check("impact arrival T", f"{ts:.3f} (measured {tr:.3f}, {100 * (ts - tr) / tr:+.1f} %)", f"within {pct(tol)}",
+            abs(ts - tr) < tol * tr)
     pk, tpk = peak(T, P)
     s.check("peak p / rho g H", f"{pk:.2f} at T = {tpk:.2f} (measured {r['value'].max():.2f})", "", None)
 
@@ -318,8 +338,9 @@ def dry_incline(runs, out):
             drop = b["y_m"][0] - b["y_m"]
             exact = np.interp(0.3, a["t"], a[f"vdrop_dry_mu{mu}"])
             got = np.interp(0.3, b["time"], drop)
+            tol = tolerance("sliding_block_dry", "drop")
             s.check(f"drop at 0.3 s, mu = {mu}", f"{got:.5f} m (exact {exact:.5f}, {100 * (got - exact) / exact:+.3f} %)",
-                    "within 1 %", abs(got - exact) < 0.01 * exact)
+                    f"within {pct(tol)}", abs(got - exact) < tol * exact)
             ax.plot(b["time"], drop, "-", label=f"mpsdem, mu = {mu}")
             ax.plot(a["t"], a[f"vdrop_dry_mu{mu}"], "k:", label=f"exact, mu = {mu}")
         ax.set_xlim(0, 0.35)
@@ -339,7 +360,8 @@ def restitution(runs, out):
         first = np.nonzero(c)[0][0]
         after = first + np.nonzero(~c[first:])[0][0]
         ratio = b["vy_m_s"][after] / -b["vy_m_s"][first - 1]
-        s.check(f"e = {e}", f"{ratio:.4f}", "within 3 %", abs(ratio - e) < 0.03 * e)
+        tol = tolerance("restitution", "restitution")
+        s.check(f"e = {e}", f"{ratio:.4f}", f"within {pct(tol)}", abs(ratio - e) < tol * e)
     return s
 
 
@@ -405,8 +427,10 @@ def step_comparison(fixed, cfl, out):
     diff = np.abs(db - da).max() / da.max()
     s = Section("Heinrich submarine, l0 = 0.01 m: CFL-limited step against the fixed step", cfl,
                 f"Slide curve (drop of the centre of mass) with CFL 0.2, dt <= 5e-4 s against the paper's "
-                f"dt = 1e-4 s, compared for t <= {t_end:.2f} s after the release. Target (performance issue): within 1 %.")
-    s.check("largest difference / largest drop", f"{100 * diff:.2f} %", "< 1 %", diff < 0.01)
+                f"dt = 1e-4 s, compared for t <= {t_end:.2f} s after the release. Target (performance issue): within "
+                f"{pct(tolerance('heinrich_submarine', 'step_independence'))}.")
+    tol = tolerance("heinrich_submarine", "step_independence")
+    s.check("largest difference / largest drop", f"{100 * diff:.2f} %", f"< {pct(tol)}", diff < tol)
     return s
 
 
@@ -424,10 +448,12 @@ def step_study(runs, out):
     s = Section("Heinrich submarine, l0 = 0.02 m: the slide against the fluid time step", runs[-1][1],
                 f"Fixed steps and the CFL step of the tests, `numerics.gamma_speed` = 100 m/s (the density term of "
                 f"eq. 8 as stiff at every step), compared with the smallest step ({ref_label}) for t <= {t_end:.2f} s "
-                "after the release. Target (performance issue): within 1 %.")
+                "after the release. Target (performance issue): within "
+                f"{pct(tolerance('heinrich_submarine', 'step_independence'))}.")
     for label, tt, d in curves[:-1]:
         diff = np.abs(np.interp(t, tt, d) - ref).max() / ref.max()
-        s.check(f"{label}: largest difference / largest drop", f"{100 * diff:.2f} %", "< 1 %", diff < 0.01)
+        tol = tolerance("heinrich_submarine", "step_independence")
+        s.check(f"{label}: largest difference / largest drop", f"{100 * diff:.2f} %", f"< {pct(tol)}", diff < tol)
 
     def draw(ax):
         for label, tt, d in curves:
@@ -567,16 +593,19 @@ def heinrich(run, out, name, drop_target, mu, l0, tag=""):
     overlap = b["max_overlap_m"].max()
     low = lowest_corner(run.dir, b)
     corner_drop = low[0] - low
-    s.check("drop of the lowest corner at the end", f"{corner_drop[-1]:.4f} m", f"{drop_target} m +- {l0}",
-            abs(corner_drop[-1] - drop_target) <= l0)
+    case = f"heinrich_{name}"
+    t_corner, t_overlap, t_speed = (tolerance(case, k) for k in ("corner_drop", "overlap", "final_speed"))
+    s.check("drop of the lowest corner at the end", f"{corner_drop[-1]:.4f} m", f"{drop_target} m +- {t_corner * l0:g}",
+            abs(corner_drop[-1] - drop_target) <= t_corner * l0)
     s.check("centre-of-mass drop at the end", f"{drop[-1]:.4f} m", "", None)
-    s.check("deepest DEM overlap", f"{overlap:.2e} m ({overlap / l0:.3f} l0)", "< 0.1 l0", overlap < 0.1 * l0)
+    s.check("deepest DEM overlap", f"{overlap:.2e} m ({overlap / l0:.3f} l0)", f"< {t_overlap:g} l0",
+            overlap < t_overlap * l0)
     speed = np.hypot(b["vx_m_s"], b["vy_m_s"])
     landed = corner_drop > drop_target - 0.5 * l0
     k_land = int(np.argmax(landed)) if landed.any() else len(t) - 1
     s.check("time to reach the floor (lowest corner within l0/2 of it)",
             f"{t[k_land]:.3f} s" if landed.any() else f"not reached by t = {t[-1]:.2f} s", "", None)
-    s.check("final speed", f"{speed[-1]:.2e} m/s", "< 1e-2 m/s", speed[-1] < 1e-2)
+    s.check("final speed", f"{speed[-1]:.2e} m/s", f"< {t_speed:g} m/s", speed[-1] < t_speed)
     behind, inside, frames = leaks(run.dir, b, l0)
     s.check(f"fluid behind the ramp / inside the wedge by more than l0/2 (in {frames} frames)", f"{behind} / {inside}",
             "0 / 0", behind == 0 and inside == 0)

@@ -29,7 +29,7 @@ TEST(DryIncline, CoulombFrictionMatchesAnalytic) {
     const double expected = testing::interpolate(ref.column("t"), ref.column(column), 0.3);
     std::printf("mu = %.2f: vertical drop at t = 0.3 s %.6f m, analytic %.6f m (%+.4f %%)\n", mu, drop, expected,
                 100 * (drop - expected) / expected);
-    EXPECT_NEAR(drop, expected, 0.01 * expected);
+    EXPECT_NEAR(drop, expected, testing::tolerance("sliding_block_dry", "drop") * expected);
   }
 }
 
@@ -47,14 +47,14 @@ TEST(DryIncline, ReleaseTimeHoldsThenFollowsAnalytic) {
   std::printf("released at 0.1 s: moved %.2e m while held, drop at t = 0.4 s %.6f m, analytic at 0.3 s after release %.6f m\n",
               moved_while_held, drop, expected);
   EXPECT_EQ(moved_while_held, 0.0);
-  EXPECT_NEAR(drop, expected, 0.01 * expected);
+  EXPECT_NEAR(drop, expected, testing::tolerance("sliding_block_dry", "drop") * expected);
 }
 
 TEST(DryIncline, StaysPutWhenFrictionExceedsSlope) {
   double speed = 0.0;
   const double drop = incline_drop(1.2, 0.3, speed);
   std::printf("mu = 1.2: speed after 0.3 s %.3e m/s, drop %.3e m\n", speed, drop);
-  EXPECT_LT(speed, 1e-4);
+  EXPECT_LT(speed, testing::tolerance("sliding_block_dry", "stuck_speed"));
 }
 
 TEST(Restitution, ReboundOverApproachIsTheSetCoefficient) {
@@ -78,7 +78,7 @@ TEST(Restitution, ReboundOverApproachIsTheSetCoefficient) {
     });
     std::printf("e = %.1f: approach %.5f m/s, rebound %.5f m/s, ratio %.4f\n", e, approach, rebound, rebound / approach);
     ASSERT_GT(approach, 0.5);
-    EXPECT_NEAR(rebound / approach, e, 0.03 * e);
+    EXPECT_NEAR(rebound / approach, e, testing::tolerance("restitution", "restitution") * e);
   }
 }
 

@@ -33,7 +33,7 @@ TEST(Flotation, HalfSubmergedAtDensity500) {
   });
   draft /= samples;
   std::printf("density 500: submerged depth %.4f m of %.4f m (%+.2f l0 from half)\n", draft, h, (draft - 0.5 * h) / l0);
-  EXPECT_NEAR(draft, 0.5 * h, l0);
+  EXPECT_NEAR(draft, 0.5 * h, testing::tolerance("floating_block", "draft") * l0);
 }
 
 // Guard of NUMERICS trap 1: without the contact film the block would press with its full weight
@@ -41,7 +41,7 @@ TEST(Flotation, HalfSubmergedAtDensity500) {
 TEST(BlockOnFloor, PressesWithItsSubmergedWeight) {
   const double force = testing::block_on_floor_contact_force();
   const double expected = testing::kBlockOnFloorSubmergedWeight;
-  EXPECT_NEAR(force, expected, 0.10 * expected);
+  EXPECT_NEAR(force, expected, testing::tolerance("block_on_floor", "contact_force", "guard") * expected);
 }
 
 TEST(BlockOnFloor, LighterThanWaterRises) {

@@ -69,11 +69,11 @@ TEST(DamBreak, SurgeFrontCoarse) {
   EXPECT_FALSE(r.leaked);
   // The mechanical energy of the collapse can only fall (dissipation); a rise of more than 0.5 % of
   // N g L (the column's potential energy is N g L) would be a scheme that injects energy.
-  EXPECT_LT(r.max_energy_rise, 0.005);
-  // Target (issue): 10 % for T <= 3. Measured 15 %: the simulated front leads both experiments
-  // from T ~ 0.5 on (see docs/validation.md). Guarded at 20 % until explained or fixed.
-  EXPECT_LT(mm, 0.20);
-  EXPECT_LT(ko, 0.20);
+  EXPECT_LT(r.max_energy_rise, testing::tolerance("dam_break_2d", "energy_rise"));
+  // Target (issue): 10 % for T <= 3. Measured 13 %: the simulated front leads both experiments
+  // from T ~ 0.5 on (see docs/validation.md). Held at the guard (20 %) until explained or fixed.
+  EXPECT_LT(mm, testing::tolerance("dam_break_2d", "front_martin_moyce", "guard"));
+  EXPECT_LT(ko, testing::tolerance("dam_break_2d", "front_koshizuka_oka", "guard"));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "mpsdem/geometry/polygon.hpp"
+#include "support/reference.hpp"
 #include "support/run_case.hpp"
 
 namespace mpsdem {
@@ -75,10 +76,11 @@ SlideOutcome run_heinrich(const std::string& name, double t_end) {
   return out;
 }
 
-void expect_landed(const SlideOutcome& o, double drop) {
-  EXPECT_NEAR(o.corner_drop, drop, kSpacing);   // lowest corner on the floor, within one l0
-  EXPECT_LT(o.final_speed, 1e-2);               // stopped
-  EXPECT_LT(o.max_overlap, 0.1 * kSpacing);     // never sinks into the ramp by 0.1 l0
+void expect_landed(const std::string& name, const SlideOutcome& o, double drop) {
+  const auto tol = [&](const char* key) { return testing::tolerance(name, key); };
+  EXPECT_NEAR(o.corner_drop, drop, tol("corner_drop") * kSpacing);  // lowest corner on the floor
+  EXPECT_LT(o.final_speed, tol("final_speed"));                     // stopped
+  EXPECT_LT(o.max_overlap, tol("overlap") * kSpacing);              // never sinks into the ramp
   EXPECT_EQ(o.below_ramp, 0u);
   EXPECT_EQ(o.inside_slide, 0u);
   EXPECT_EQ(o.fluid_start, o.fluid_end);
@@ -86,10 +88,10 @@ void expect_landed(const SlideOutcome& o, double drop) {
 
 // Times after the release at 0.2 s (the case's bodies[0].release_time).
 // Submerged: reaches the floor at about 1.2 s (drop 0.49 m), rocks on it and is at rest by 1.7 s.
-TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed(run_heinrich("heinrich_submarine", 2.2), 0.49); }
+TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed("heinrich_submarine", run_heinrich("heinrich_submarine", 2.2), 0.49); }
 
 // Subaerial: enters the water at the surface and reaches the floor at about 0.55 s (drop 0.40 m).
-TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed(run_heinrich("heinrich_subaerial", 1.2), 0.40); }
+TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed("heinrich_subaerial", run_heinrich("heinrich_subaerial", 1.2), 0.40); }
 
 }  // namespace
 }  // namespace mpsdem

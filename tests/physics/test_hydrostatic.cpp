@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "support/reference.hpp"
 #include "support/run_case.hpp"
 
 namespace mpsdem {
@@ -97,8 +98,8 @@ TEST(Hydrostatic, Tank2D) {
   RecordProperty("noise", std::to_string(r.noise));
   std::printf("hydrostatic 2D: floor p / rho g H = %.4f, profile L2 = %.4f (per particle %.4f), floor noise = %.4f\n",
               r.floor_ratio, r.profile_l2, r.particle_l2, r.noise);
-  EXPECT_NEAR(r.floor_ratio, 1.0, 0.02);
-  EXPECT_LT(r.profile_l2, 0.03);
+  EXPECT_NEAR(r.floor_ratio, 1.0, testing::tolerance("hydrostatic_2d", "floor_pressure"));
+  EXPECT_LT(r.profile_l2, testing::tolerance("hydrostatic_2d", "profile"));
   EXPECT_FALSE(r.leaked);
   EXPECT_FALSE(r.false_surface);
   EXPECT_EQ(r.fluid_start, r.fluid_end);
@@ -108,12 +109,10 @@ TEST(Hydrostatic, Box3D) {
   const auto r = run_hydrostatic<3>("hydrostatic_3d", 0.1, 0.1, {});
   std::printf("hydrostatic 3D: floor p / rho g H = %.4f, profile L2 = %.4f (per particle %.4f), floor noise = %.4f\n",
               r.floor_ratio, r.profile_l2, r.particle_l2, r.noise);
-  // Target 2 %; measured 6 % low at 10 layers, with 3 % noise. Guarded at 10 % (looser than the
-  // issue's target, docs/validation.md).
-  EXPECT_NEAR(r.floor_ratio, 1.0, 0.10);
-  // Target 3 %; measured 6.7 % at 10 layers (layered pressure modes in 3D, docs/validation.md).
-  // Guarded at 10 % until the 3D operator improves: this tolerance is looser than the issue's.
-  EXPECT_LT(r.profile_l2, 0.10);
+  // Targets 2 % and 3 %; measured +2.3 % and 6.5 % at 10 layers (layered pressure modes near the
+  // free surface, docs/validation.md): held at the looser guards until the 3D operator improves.
+  EXPECT_NEAR(r.floor_ratio, 1.0, testing::tolerance("hydrostatic_3d", "floor_pressure", "guard"));
+  EXPECT_LT(r.profile_l2, testing::tolerance("hydrostatic_3d", "profile", "guard"));
   EXPECT_FALSE(r.leaked);
   EXPECT_FALSE(r.false_surface);
   EXPECT_EQ(r.fluid_start, r.fluid_end);

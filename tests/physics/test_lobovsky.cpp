@@ -31,7 +31,7 @@ TEST(Lobovsky, ImpactArrivalCoarse) {
   for (double p : P) peak = std::max(peak, p);
   std::printf("impact arrival T = %.3f (measured %.3f, %+.1f %%), peak p/(rho g H) = %.2f (measured %.2f)\n",
               t_sim, t_ref, 100 * (t_sim - t_ref) / t_ref, peak, 2.843);
-  EXPECT_NEAR(t_sim, t_ref, 0.10 * t_ref);
+  EXPECT_NEAR(t_sim, t_ref, testing::tolerance("dam_break_lobovsky_2d", "impact_arrival") * t_ref);
 }
 
 }  // namespace

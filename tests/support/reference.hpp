@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 namespace mpsdem::testing {
 
 struct Table {
@@ -45,6 +47,16 @@ inline Table read_reference(const std::string& case_name, const std::string& fil
     t.rows.push_back(r);
   }
   return t;
+}
+
+// A tolerance of cases/<case>/reference/tolerances.toml: [key] field, field "target" (what the
+// issue asks) or "guard" (the looser bound the default suite holds while a target is missed).
+inline double tolerance(const std::string& case_name, const std::string& key, const std::string& field = "target") {
+  const std::string path = std::string(MPSDEM_SOURCE_DIR) + "/cases/" + case_name + "/reference/tolerances.toml";
+  const toml::table t = toml::parse_file(path);
+  const auto v = t[key][field].value<double>();
+  if (!v) throw std::runtime_error(path + ": no number " + key + "." + field);
+  return *v;
 }
 
 // Linear interpolation of y(x) at xq (x ascending), clamped at the ends.

@@ -15,7 +15,8 @@ namespace {
 // MPS pressures run high near a resting solid), so the contact force is about 5 % low.
 TEST(BlockOnFloor, SubmergedWeightWithinTwoPercent) {
   const double force = testing::block_on_floor_contact_force();
-  EXPECT_NEAR(force, testing::kBlockOnFloorSubmergedWeight, 0.02 * testing::kBlockOnFloorSubmergedWeight);
+  EXPECT_NEAR(force, testing::kBlockOnFloorSubmergedWeight,
+              testing::tolerance("block_on_floor", "contact_force") * testing::kBlockOnFloorSubmergedWeight);
 }
 
 TEST(Flotation, Qiu2017RisingBlock) {
@@ -39,7 +40,7 @@ TEST(Flotation, Qiu2017RisingBlock) {
               mean, (mean - 0.0448) / l0, peak, t_peak, testing::interpolate(ref.column("t"), ref.column("y_cm"), 0.40));
   // The reference's 0.0448 m keeps the water level at 0.052 m; with the water volume conserved in
   // this 2D tank the level drops as the block surfaces, and the equilibrium is 0.0432 m.
-  EXPECT_NEAR(mean, 0.0448, l0);
+  EXPECT_NEAR(mean, 0.0448, testing::tolerance("floating_block", "qiu_equilibrium") * l0);
 }
 
 TEST(NeutralBlock, SlowsDownSmoothly) {
