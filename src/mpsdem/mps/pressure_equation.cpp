@@ -120,58 +120,14 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
     slot_particle.push_back(static_cast<std::uint32_t>(i));
   }
   const std::size_t slots = slot_particle.size();
-  auto slot_of_row = [&](std::size_t r) { return sys.slot_of[sys.particle_of[r]]; };
 
   // Row-by-row accumulation (Gustavson): A = D D^T + c_lap * (eq. 6 pattern), straight into CSR.
-  // Pass 1 counts the distinct columns of each row, pass 2 fills them (sorted) with their values.
-  auto row_columns = [&](std::size_t r, std::vector<int>& mark, std::vector<int>& cols) {
-    cols.clear();
-    const std::size_t i = sys.particle_of[r];
-    auto touch = [&](int c) {
-      if (mark[c] != static_cast<int>(r)) {
-        mark[c] = static_cast<int>(r);
-        cols.push_back(c);
-      }
-    };
-    touch(static_cast<int>(r));
-    if (consistent) {
-      const auto& op = sys.div;
-      for (std::size_t k = op.offsets[r]; k < op.offsets[r + 1]; ++k) {
-        const std::size_t f = op.fluid[k] - fb;
-        for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) {
-          if (t_row[q] < rows) touch(static_cast<int>(t_row[q]));
-        }
-      }
-    }
-    if (c_lap > 0.0) {
-      for (std::uint32_t j : nl.of(i)) {
-        const std::int32_t rj = sys.row_of[j];
-        if (rj >= 0 && static_cast<std::size_t>(rj) < rows && (ps.x[j] - ps.x[i]).norm() < w_lap.re) touch(rj);
-      }
-    }
-  };
-  std::vector<int> row_nnz(rows, 0);
-#pragma omp parallel
-  {
-    std::vector<int> mark(rows, -1);
-    std::vector<int> cols;
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t r = 0; r < rows; ++r) {
-      row_columns(r, mark, cols);
-      row_nnz[r] = static_cast<int>(cols.size());
-    }
-  }
+  // One pass: blocks of rows (dynamically shared among threads) write their sorted entries into
+  // their own buffer; the CSR arrays are then filled from the buffers.
+  constexpr std::size_t kBlock = 256;
+  const std::size_t blocks = (slots + kBlock - 1) / kBlock;
+  std::vector<std::vector<std::pair<int, double>>> block_entries(blocks);
   std::vector<int> outer(slots + 1, 0);
-  for (std::size_t k = 0; k < slots; ++k) {
-    const std::int32_t r = sys.row_of[slot_particle[k]];
-    outer[k + 1] = outer[k] + ((r >= 0 && static_cast<std::size_t>(r) < rows) ? row_nnz[r] : 1);
-  }
-
-  sys.a.resize(static_cast<Eigen::Index>(slots), static_cast<Eigen::Index>(slots));
-  sys.a.resizeNonZeros(outer[slots]);
-  std::copy(outer.begin(), outer.end(), sys.a.outerIndexPtr());
-  int* a_cols = sys.a.innerIndexPtr();
-  double* a_vals = sys.a.valuePtr();
   sys.b.resize(static_cast<Eigen::Index>(slots));
   sys.x.resize(static_cast<Eigen::Index>(slots));
   const PressureSource src{params.density, dt, params.gamma_at(dt), params.n0()};
@@ -181,67 +137,88 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
     std::vector<double> value(rows, 0.0);
     std::vector<int> cols;
     std::vector<std::pair<int, double>> entries;
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t k = 0; k < slots; ++k) {
-      const std::size_t i = slot_particle[k];
-      const std::int32_t ri = sys.row_of[i];
-      if (ri < 0 || static_cast<std::size_t>(ri) >= rows) {
-        // p = 0 (free surface, dry wall) or prescribed (film): an identity row.
-        a_cols[outer[k]] = static_cast<int>(k);
-        a_vals[outer[k]] = 1.0;
-        sys.b[static_cast<Eigen::Index>(k)] = ri >= 0 ? ps.p[i] : 0.0;
-        sys.x[static_cast<Eigen::Index>(k)] = sys.b[static_cast<Eigen::Index>(k)];
-        continue;
-      }
-      const std::size_t r = static_cast<std::size_t>(ri);
-      row_columns(r, mark, cols);
-      double known = 0.0;  // prescribed pressures moved to the right-hand side
-      if (consistent) {
-        const auto& op = sys.div;
-        for (std::size_t e = op.offsets[r]; e < op.offsets[r + 1]; ++e) {
-          const std::size_t f = op.fluid[e] - fb;
-          for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) {
-            const double a = op.coef[e].dot(t_coef[q]);
-            if (t_row[q] < rows) {
-              value[t_row[q]] += a;
-            } else {
-              known -= a * ps.p[sys.particle_of[t_row[q]]];
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      auto& out = block_entries[blk];
+      for (std::size_t k = blk * kBlock; k < std::min(slots, (blk + 1) * kBlock); ++k) {
+        const std::size_t i = slot_particle[k];
+        const std::int32_t ri = sys.row_of[i];
+        if (ri < 0 || static_cast<std::size_t>(ri) >= rows) {
+          // p = 0 (free surface, dry wall) or prescribed (film): an identity row.
+          out.emplace_back(static_cast<int>(k), 1.0);
+          outer[k + 1] = 1;
+          sys.b[static_cast<Eigen::Index>(k)] = ri >= 0 ? ps.p[i] : 0.0;
+          sys.x[static_cast<Eigen::Index>(k)] = sys.b[static_cast<Eigen::Index>(k)];
+          continue;
+        }
+        const std::size_t r = static_cast<std::size_t>(ri);
+        cols.clear();
+        auto add = [&](std::size_t c, double a) {
+          if (mark[c] != static_cast<int>(r)) {
+            mark[c] = static_cast<int>(r);
+            cols.push_back(static_cast<int>(c));
+            value[c] = a;
+          } else {
+            value[c] += a;
+          }
+        };
+        add(r, 0.0);
+        double known = 0.0;  // prescribed pressures moved to the right-hand side
+        if (consistent) {
+          const auto& op = sys.div;
+          for (std::size_t e = op.offsets[r]; e < op.offsets[r + 1]; ++e) {
+            const std::size_t f = op.fluid[e] - fb;
+            for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) {
+              const double a = op.coef[e].dot(t_coef[q]);
+              if (t_row[q] < rows) {
+                add(t_row[q], a);
+              } else {
+                known -= a * ps.p[sys.particle_of[t_row[q]]];
+              }
             }
           }
         }
-      }
-      if (c_lap > 0.0) {
-        double diag = 0.0;
-        for (std::uint32_t j : nl.of(i)) {
-          if (ps.kind[j] == Kind::Dummy) continue;
-          const double wij = w_lap((ps.x[j] - ps.x[i]).norm());
-          if (wij == 0.0) continue;
-          diag += wij;
-          const std::int32_t rj = sys.row_of[j];
-          if (rj < 0) continue;  // p_j = 0
-          if (static_cast<std::size_t>(rj) < rows) {
-            value[rj] -= c_lap * wij;
-          } else {
-            known += c_lap * wij * ps.p[j];
+        if (c_lap > 0.0) {
+          double diag = 0.0;
+          for (std::uint32_t j : nl.of(i)) {
+            if (ps.kind[j] == Kind::Dummy) continue;
+            const double wij = w_lap((ps.x[j] - ps.x[i]).norm());
+            if (wij == 0.0) continue;
+            diag += wij;
+            const std::int32_t rj = sys.row_of[j];
+            if (rj < 0) continue;  // p_j = 0
+            if (static_cast<std::size_t>(rj) < rows) {
+              add(static_cast<std::size_t>(rj), -c_lap * wij);
+            } else {
+              known += c_lap * wij * ps.p[j];
+            }
           }
+          value[r] += c_lap * diag;
         }
-        value[r] += c_lap * diag;
+        entries.clear();
+        for (int c : cols) entries.emplace_back(sys.slot_of[sys.particle_of[static_cast<std::size_t>(c)]], value[c]);
+        std::sort(entries.begin(), entries.end());
+        out.insert(out.end(), entries.begin(), entries.end());
+        outer[k + 1] = static_cast<int>(entries.size());
+        // div u = target after the correction, written as -(D grad)p = -source: A p = -source.
+        sys.b[static_cast<Eigen::Index>(k)] = -mixed_source(src, divergence[i], ps.n[i]) + known;
+        sys.x[static_cast<Eigen::Index>(k)] = ps.p[i];
       }
-      entries.clear();
-      for (int c : cols) {
-        entries.emplace_back(slot_of_row(static_cast<std::size_t>(c)), value[c]);
-        value[c] = 0.0;
-      }
-      std::sort(entries.begin(), entries.end());
-      int pos = outer[k];
-      for (const auto& [c, v] : entries) {
-        a_cols[pos] = c;
-        a_vals[pos] = v;
-        ++pos;
-      }
-      // div u = target after the correction, written as -(D grad)p = -source: A p = -source.
-      sys.b[static_cast<Eigen::Index>(k)] = -mixed_source(src, divergence[i], ps.n[i]) + known;
-      sys.x[static_cast<Eigen::Index>(k)] = ps.p[i];
+    }
+  }
+  for (std::size_t k = 0; k < slots; ++k) outer[k + 1] += outer[k];
+  sys.a.resize(static_cast<Eigen::Index>(slots), static_cast<Eigen::Index>(slots));
+  sys.a.resizeNonZeros(outer[slots]);
+  std::copy(outer.begin(), outer.end(), sys.a.outerIndexPtr());
+  int* a_cols = sys.a.innerIndexPtr();
+  double* a_vals = sys.a.valuePtr();
+#pragma omp parallel for schedule(static)
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    int pos = outer[blk * kBlock];
+    for (const auto& [c, v] : block_entries[blk]) {
+      a_cols[pos] = c;
+      a_vals[pos] = v;
+      ++pos;
     }
   }
 }
