@@ -34,9 +34,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 STUDY_STEPS = ("5e-4", "2.5e-4", "1e-4")  # fixed fluid steps of the time-step study, the smallest last
 HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"]
 # Spacing convergence: each spacing half the last. The slide's step limit is l0 / 20 s (so that the
-# density term's gamma, 0.25, and the CFL number are the same at every spacing); the finest run
-# stops 1.0 s after the release.
-CONVERGENCE_SLIDE = (0.02, 0.01, 0.005)
+# density term's gamma, 0.25, and the CFL number are the same at every spacing), to 1.0 s after the
+# release; l0 = 0.005 m (141,702 particles) takes several hours on one thread and may be stopped
+# early (mpsdem stops cleanly on SIGTERM): the report uses the time it reached.
+CONVERGENCE_SLIDE = (0.04, 0.02, 0.01, 0.005)
 CONVERGENCE_DAM_BREAK = (0.0073, 0.00365, 0.001825)  # L/20, L/40, L/80
 
 
@@ -103,6 +104,15 @@ def figure(path, draw, size=(6, 4)):
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return os.path.basename(path)
+
+
+def label_axes(ax, xlabel, ylabel, xlim=None, ylim=None):
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if xlim:
+        ax.set_xlim(*xlim)
+    if ylim:
+        ax.set_ylim(*ylim)
 
 
 class Section:
@@ -343,10 +353,7 @@ def dry_incline(runs, out):
                     f"within {pct(tol)}", abs(got - exact) < tol * exact)
             ax.plot(b["time"], drop, "-", label=f"mpsdem, mu = {mu}")
             ax.plot(a["t"], a[f"vdrop_dry_mu{mu}"], "k:", label=f"exact, mu = {mu}")
-        ax.set_xlim(0, 0.35)
-        ax.set_ylim(0, 0.25)
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel("vertical drop [m]")
+        label_axes(ax, "t [s]", "vertical drop [m]", (0, 0.35), (0, 0.25))
     s.figures.append(figure(os.path.join(out, "dry_incline.png"), draw))
     return s
 
@@ -466,72 +473,87 @@ def step_study(runs, out):
 
 
 def slide_convergence(runs, out):
-    """The submarine slide and its free surface at three spacings: observed order and Richardson
-    extrapolation (tools/mpsdem_metrics.richardson)."""
+    """The submarine slide and its free surface at successively halved spacings: observed order,
+    Richardson extrapolation and GCI (tools/mpsdem_metrics.richardson) for each three in a row,
+    over the time all three reached (a finest run may have been stopped early)."""
     spacings = [h for h, _ in runs]
     curves = []
     for h, r in runs:
         b = r.csv("bodies/wedge.csv")
         curves.append((b["time"] - release_time(r.dir), b["y_m"][0] - b["y_m"]))
-    t_end = min(tt[-1] for tt, _ in curves)
-    t = np.linspace(0.0, t_end, 201)
-    drops = [np.interp(t, tt, d) for tt, d in curves]
     label = " / ".join(f"{h:g}" for h in spacings)
     s = Section(f"Heinrich submarine slide: convergence in the spacing (l0 = {label} m)", runs[-1][1],
                 f"The slide (drop of the centre of mass) and the free surface at l0 = {label} m, CFL 0.2 with the "
                 "step at most l0 / 20 s, so that gamma (0.25 with `gamma_speed` = 100 m/s) and the CFL number are "
-                f"the same at every spacing; compared for t <= {t_end:.2f} s after the release. Observed order "
-                "p = log(e1 / e2) / log 2 from the differences e1 (coarse - medium) and e2 (medium - fine), "
-                "Richardson estimate fine + (fine - medium) / (2^p - 1), and Roache's grid convergence index "
-                "GCI = 1.25 e2 / (2^p - 1) of the finest run. Reported numbers: no tolerance is set.",
-                others=[r for _, r in runs[:-1]])
-    whole = richardson(*drops)
-    s.check("slide curve: RMS differences e1 / e2", f"{1000 * whole['e_coarse_medium']:.1f} / "
-            f"{1000 * whole['e_medium_fine']:.1f} mm", "", None)
-    s.check("slide curve: observed order", fmt_order(whole), "", None)
-    if np.isfinite(whole["order"]):
-        s.check("slide curve: GCI of the finest run (RMS)", f"{1000 * whole['gci']:.1f} mm", "", None)
-    for instant in (0.25, 0.5, 0.75, 1.0):
-        if instant > t_end + 1e-9:
-            continue
-        values = [float(np.interp(instant, t, d)) for d in drops]
-        r = richardson(*values)
-        extra = (f"; p = {r['order']:.2f}, extrapolated {r['extrapolated']:.4f} m, GCI {r['gci']:.4f} m"
-                 if np.isfinite(r["order"]) else "; not monotone: no order")
-        s.check(f"drop at t = {instant} s after the release", " / ".join(f"{v:.4f}" for v in values) + " m" + extra,
-                "", None)
+                "the same at every spacing. For each three spacings in a row, over the time all three reached: "
+                "observed order p = log(e1 / e2) / log 2 from the RMS differences e1 (coarse - medium) and e2 "
+                "(medium - fine), Richardson estimate fine + (fine - medium) / (2^p - 1), and Roache's grid "
+                "convergence index GCI = 1.25 e2 / (2^p - 1) of the finest of the three. Reported numbers: no "
+                "tolerance is set.", others=[r for _, r in runs[:-1]])
+    for (h, _), (tt, _) in zip(runs, curves):
+        s.check(f"l0 = {h:g} m: simulated to", f"{tt[-1]:.2f} s after the release", "", None)
+    extrapolated = []
+    for k in range(len(runs) - 2):
+        trio = curves[k:k + 3]
+        name = "l0 = " + " / ".join(f"{h:g}" for h in spacings[k:k + 3]) + " m"
+        t_end = min(tt[-1] for tt, _ in trio)
+        t = np.linspace(0.0, t_end, 201)
+        drops = [np.interp(t, tt, d) for tt, d in trio]
+        whole = richardson(*drops)
+        s.check(f"{name}, t <= {t_end:.2f} s: slide curve RMS differences e1 / e2",
+                f"{1000 * whole['e_coarse_medium']:.1f} / {1000 * whole['e_medium_fine']:.1f} mm", "", None)
+        s.check(f"{name}: slide curve, observed order", fmt_order(whole), "", None)
+        if np.isfinite(whole["order"]):
+            s.check(f"{name}: slide curve, GCI (RMS)", f"{1000 * whole['gci']:.1f} mm", "", None)
+            extrapolated.append((name, t, whole))
+        for instant in (0.25, 0.5, 0.75, 1.0):
+            if instant > t_end + 1e-9:
+                continue
+            values = [float(np.interp(instant, t, d)) for d in drops]
+            r = richardson(*values)
+            extra = (f"; p = {r['order']:.2f}, extrapolated {r['extrapolated']:.4f} m, GCI {r['gci']:.4f} m"
+                     if np.isfinite(r["order"]) else "; not monotone: no order")
+            s.check(f"{name}: drop at t = {instant} s after the release",
+                    " / ".join(f"{v:.4f}" for v in values) + " m" + extra, "", None)
 
     def draw(ax):
-        for h, d in zip(spacings, drops):
-            ax.plot(t, d, label=f"l0 = {h:g} m")
-        if np.isfinite(whole["order"]):
-            ax.plot(t, whole["extrapolated"], "k--", label=f"Richardson (p = {whole['order']:.2f})")
+        for h, (tt, d) in zip(spacings, curves):
+            ax.plot(tt, d, label=f"l0 = {h:g} m")
+        for name, t, r in extrapolated:
+            ax.plot(t, r["extrapolated"], "--", label=f"Richardson from {name} (p = {r['order']:.2f})")
+        ax.set_xlim(0, max(tt[-1] for tt, _ in curves))
         ax.set_xlabel("t after the release [s]")
         ax.set_ylabel("vertical drop of the centre of mass [m]")
     s.figures.append(figure(os.path.join(out, "convergence_heinrich_submarine_slide.png"), draw))
 
     instant = 1.0
-    if t_end + 1e-9 >= instant:
-        x = np.arange(0.1, 3.9, 0.02)
-        etas = []
-        for h, r in runs:
-            (_, ft, path), = nearest_frames(r.dir, [instant])
-            xs, eta = free_surface_profile(read_vtp(path), h)
-            ok = np.isfinite(eta)
-            etas.append(np.interp(x, xs[ok], eta[ok]))
-        surf = richardson(*etas)
-        s.check(f"free surface at t = {instant} s: RMS differences e1 / e2 over 0.1 <= x <= 3.9 m",
+    reached = [k for k, (tt, _) in enumerate(curves) if tt[-1] + 1e-9 >= instant]
+    x = np.arange(0.1, 3.9, 0.02)
+    etas = {}
+    for k in reached:
+        h, r = runs[k]
+        (_, ft, path), = nearest_frames(r.dir, [instant])
+        xs, eta = free_surface_profile(read_vtp(path), h)
+        ok = np.isfinite(eta)
+        etas[k] = np.interp(x, xs[ok], eta[ok])
+    surfaces = []
+    for k in range(len(runs) - 2):
+        if not all(j in etas for j in (k, k + 1, k + 2)):
+            continue
+        name = "l0 = " + " / ".join(f"{h:g}" for h in spacings[k:k + 3]) + " m"
+        surf = richardson(etas[k], etas[k + 1], etas[k + 2])
+        s.check(f"{name}: free surface at t = {instant} s, RMS differences e1 / e2 over 0.1 <= x <= 3.9 m",
                 f"{1000 * surf['e_coarse_medium']:.1f} / {1000 * surf['e_medium_fine']:.1f} mm", "", None)
-        s.check(f"free surface at t = {instant} s: observed order", fmt_order(surf), "", None)
+        s.check(f"{name}: free surface at t = {instant} s, observed order", fmt_order(surf), "", None)
         if np.isfinite(surf["order"]):
-            s.check(f"free surface at t = {instant} s: GCI of the finest run (RMS)", f"{1000 * surf['gci']:.1f} mm",
-                    "", None)
-
+            s.check(f"{name}: free surface at t = {instant} s, GCI (RMS)", f"{1000 * surf['gci']:.1f} mm", "", None)
+            surfaces.append((name, surf))
+    if etas:
         def draw_surface(ax):
-            for h, eta in zip(spacings, etas):
-                ax.plot(x, eta, label=f"l0 = {h:g} m")
-            if np.isfinite(surf["order"]):
-                ax.plot(x, surf["extrapolated"], "k--", label="Richardson")
+            for k, eta in etas.items():
+                ax.plot(x, eta, label=f"l0 = {spacings[k]:g} m")
+            for name, surf in surfaces:
+                ax.plot(x, surf["extrapolated"], "--", label=f"Richardson from {name}")
             ax.set_xlabel("x [m]")
             ax.set_ylabel(f"free surface y at t = {instant} s [m]")
         s.figures.append(figure(os.path.join(out, "convergence_heinrich_submarine_surface.png"), draw_surface,
@@ -575,10 +597,7 @@ def dam_break_convergence(runs, out):
         if np.isfinite(whole["order"]):
             ax.plot(T, whole["extrapolated"], "k--", label="Richardson")
         ax.plot(mm["T"], mm["value"], "ks", label="Martin & Moyce 1952")
-        ax.set_xlim(0, 3.2)
-        ax.set_ylim(1, 4)
-        ax.set_xlabel("T = t sqrt(2g/L)")
-        ax.set_ylabel("Z = front / L")
+        label_axes(ax, "T = t sqrt(2g/L)", "Z = front / L", (0, 3.2), (1, 4))
     s.figures.append(figure(os.path.join(out, "convergence_dam_break_front.png"), draw))
     return s
 
