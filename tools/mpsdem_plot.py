@@ -52,10 +52,15 @@ def body_displacement(csv_path, t0=0.0):
     return b["time"] - t0, b["y_m"][0] - b["y_m"]
 
 
-def free_surface_profile(frame, spacing, x_min=None, x_max=None):
+def free_surface_profile(frame, spacing, x_min=None, x_max=None, min_density_ratio=0.0):
     """Free-surface elevation against x: in bins one spacing wide, the highest fluid particle
-    plus half a spacing (the top of its cell). Bins without fluid are NaN."""
-    pts = frame["points"][frame["kind"] == KIND_FLUID]
+    plus half a spacing (the top of its cell). Bins without fluid are NaN. min_density_ratio > 0
+    leaves out spray: particles whose number density n/n0 is below it (0.5: fewer than about
+    half the neighbours of a particle inside the water)."""
+    keep = frame["kind"] == KIND_FLUID
+    if min_density_ratio > 0.0:
+        keep &= frame["density_ratio"] >= min_density_ratio
+    pts = frame["points"][keep]
     x, y = pts[:, 0], pts[:, 1]
     lo = x.min() if x_min is None else x_min
     hi = x.max() if x_max is None else x_max

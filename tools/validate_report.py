@@ -41,6 +41,9 @@ CONVERGENCE_SLIDE = (0.04, 0.02, 0.01, 0.005)
 CONVERGENCE_DAM_BREAK = (0.0073, 0.00365, 0.001825)  # L/20, L/40, L/80
 
 
+MIN_ORDER = 0.5  # below it the differences barely shrink: no extrapolation or GCI is quoted
+
+
 def fmt_order(r):
     """The observed order of a richardson() result, or why there is none."""
     return f"{r['order']:.2f}" if np.isfinite(r["order"]) else "none (not converging monotonically)"
@@ -488,8 +491,9 @@ def slide_convergence(runs, out):
                 "the same at every spacing. For each three spacings in a row, over the time all three reached: "
                 "observed order p = log(e1 / e2) / log 2 from the RMS differences e1 (coarse - medium) and e2 "
                 "(medium - fine), Richardson estimate fine + (fine - medium) / (2^p - 1), and Roache's grid "
-                "convergence index GCI = 1.25 e2 / (2^p - 1) of the finest of the three. Reported numbers: no "
-                "tolerance is set.", others=[r for _, r in runs[:-1]])
+                "convergence index GCI = 1.25 e2 / (2^p - 1) of the finest of the three (neither quoted for p < "
+                f"{MIN_ORDER}). The free surface leaves out spray (n/n0 < 0.5). Reported numbers: no tolerance is "
+                "set.", others=[r for _, r in runs[:-1]])
     for (h, _), (tt, _) in zip(runs, curves):
         s.check(f"l0 = {h:g} m: simulated to", f"{tt[-1]:.2f} s after the release", "", None)
     extrapolated = []
@@ -497,13 +501,15 @@ def slide_convergence(runs, out):
         trio = curves[k:k + 3]
         name = "l0 = " + " / ".join(f"{h:g}" for h in spacings[k:k + 3]) + " m"
         t_end = min(tt[-1] for tt, _ in trio)
+        if t_end < 0.1:
+            continue  # the finest run had not got far enough
         t = np.linspace(0.0, t_end, 201)
         drops = [np.interp(t, tt, d) for tt, d in trio]
         whole = richardson(*drops)
         s.check(f"{name}, t <= {t_end:.2f} s: slide curve RMS differences e1 / e2",
                 f"{1000 * whole['e_coarse_medium']:.1f} / {1000 * whole['e_medium_fine']:.1f} mm", "", None)
         s.check(f"{name}: slide curve, observed order", fmt_order(whole), "", None)
-        if np.isfinite(whole["order"]):
+        if np.isfinite(whole["order"]) and whole["order"] >= MIN_ORDER:
             s.check(f"{name}: slide curve, GCI (RMS)", f"{1000 * whole['gci']:.1f} mm", "", None)
             extrapolated.append((name, t, whole))
         for instant in (0.25, 0.5, 0.75, 1.0):
@@ -511,7 +517,8 @@ def slide_convergence(runs, out):
                 continue
             values = [float(np.interp(instant, t, d)) for d in drops]
             r = richardson(*values)
-            extra = (f"; p = {r['order']:.2f}, extrapolated {r['extrapolated']:.4f} m, GCI {r['gci']:.4f} m"
+            extra = (f"; p = {r['order']:.2f}" + (f", extrapolated {r['extrapolated']:.4f} m, GCI {r['gci']:.4f} m"
+                                                  if r["order"] >= MIN_ORDER else "")
                      if np.isfinite(r["order"]) else "; not monotone: no order")
             s.check(f"{name}: drop at t = {instant} s after the release",
                     " / ".join(f"{v:.4f}" for v in values) + " m" + extra, "", None)
@@ -533,7 +540,7 @@ def slide_convergence(runs, out):
     for k in reached:
         h, r = runs[k]
         (_, ft, path), = nearest_frames(r.dir, [instant])
-        xs, eta = free_surface_profile(read_vtp(path), h)
+        xs, eta = free_surface_profile(read_vtp(path), h, min_density_ratio=0.5)  # without spray
         ok = np.isfinite(eta)
         etas[k] = np.interp(x, xs[ok], eta[ok])
     surfaces = []
@@ -545,7 +552,7 @@ def slide_convergence(runs, out):
         s.check(f"{name}: free surface at t = {instant} s, RMS differences e1 / e2 over 0.1 <= x <= 3.9 m",
                 f"{1000 * surf['e_coarse_medium']:.1f} / {1000 * surf['e_medium_fine']:.1f} mm", "", None)
         s.check(f"{name}: free surface at t = {instant} s, observed order", fmt_order(surf), "", None)
-        if np.isfinite(surf["order"]):
+        if np.isfinite(surf["order"]) and surf["order"] >= MIN_ORDER:
             s.check(f"{name}: free surface at t = {instant} s, GCI (RMS)", f"{1000 * surf['gci']:.1f} mm", "", None)
             surfaces.append((name, surf))
     if etas:
@@ -587,14 +594,14 @@ def dam_break_convergence(runs, out):
     for instant in (1.0, 2.0, 3.0):
         values = [float(np.interp(instant, T, z)) for z in fronts]
         r = richardson(*values)
-        extra = f"; p = {r['order']:.2f}, extrapolated {r['extrapolated']:.3f}" if np.isfinite(r["order"]) else \
-            "; not monotone: no order"
+        extra = (f"; p = {r['order']:.2f}" + (f", extrapolated {r['extrapolated']:.3f}" if r["order"] >= MIN_ORDER else "")
+                 if np.isfinite(r["order"]) else "; not monotone: no order")
         s.check(f"Z at T = {instant}", " / ".join(f"{v:.3f}" for v in values) + extra, "", None)
 
     def draw(ax):
         for (h, _), z in zip(runs, fronts):
             ax.plot(T, z, label=f"l0 = L/{L / h:.0f}")
-        if np.isfinite(whole["order"]):
+        if np.isfinite(whole["order"]) and whole["order"] >= MIN_ORDER:
             ax.plot(T, whole["extrapolated"], "k--", label="Richardson")
         ax.plot(mm["T"], mm["value"], "ks", label="Martin & Moyce 1952")
         label_axes(ax, "T = t sqrt(2g/L)", "Z = front / L", (0, 3.2), (1, 4))
