@@ -1,5 +1,6 @@
 #pragma once
-// Reads the reference CSV files of cases/<name>/reference/ ('#' comment lines, then a header).
+// Reads cases/<name>/reference/: the reference CSV files (# comment lines, then a header) and
+// tolerances.toml.
 #include <fstream>
 #include <map>
 #include <sstream>
