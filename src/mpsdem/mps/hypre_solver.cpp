@@ -4,10 +4,11 @@
 #ifdef MPSDEM_HAVE_HYPRE
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdlib>
-#include <vector>
 
 #include "mpsdem/core/error.hpp"
 
@@ -31,6 +32,32 @@ void ensure_mpi() {
 
 HYPRE_Int skip_setup(HYPRE_Solver, HYPRE_ParCSRMatrix, HYPRE_ParVector, HYPRE_ParVector) { return 0; }
 
+// Our CSR matrix (square, one process) as a hypre ParCSR matrix: all of it in the "diag" block,
+// with the diagonal entry first in each row, as hypre's smoothers expect.
+hypre_ParCSRMatrix* make_matrix(const CsrMatrix& a) {
+  const HYPRE_Int n = static_cast<HYPRE_Int>(a.rows());
+  const HYPRE_Int nnz = static_cast<HYPRE_Int>(a.nonZeros());
+  HYPRE_BigInt starts[2] = {0, n};
+  hypre_ParCSRMatrix* m = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, nnz, 0);
+  hypre_ParCSRMatrixInitialize(m);
+  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(m);
+  std::copy(a.outerIndexPtr(), a.outerIndexPtr() + n + 1, hypre_CSRMatrixI(diag));
+  std::copy(a.innerIndexPtr(), a.innerIndexPtr() + nnz, hypre_CSRMatrixJ(diag));
+  std::copy(a.valuePtr(), a.valuePtr() + nnz, hypre_CSRMatrixData(diag));
+  hypre_CSRMatrixReorder(diag);
+  hypre_CSRMatrixSetRownnz(diag);
+  hypre_ParCSRMatrixSetNumNonzeros(m);
+  return m;
+}
+
+hypre_ParVector* make_vector(HYPRE_Int n, const double* values) {
+  HYPRE_BigInt starts[2] = {0, n};
+  hypre_ParVector* v = hypre_ParVectorCreate(MPI_COMM_SELF, n, starts);
+  hypre_ParVectorInitialize(v);
+  std::copy(values, values + n, hypre_VectorData(hypre_ParVectorLocalVector(v)));
+  return v;
+}
+
 class HypreAmgCg final : public PressureSolver {
  public:
   HypreAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {
@@ -51,36 +78,12 @@ class HypreAmgCg final : public PressureSolver {
       s.converged = true;
       return s;
     }
-    // Matrix (IJ -> ParCSR), rebuilt every solve: the unknowns change from step to step.
-    HYPRE_IJMatrix ij;
-    HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, n - 1, &ij);
-    HYPRE_IJMatrixSetObjectType(ij, HYPRE_PARCSR);
-    std::vector<HYPRE_Int> sizes(n), rows(n);
-    for (HYPRE_Int r = 0; r < n; ++r) {
-      rows[r] = r;
-      sizes[r] = a.outerIndexPtr()[r + 1] - a.outerIndexPtr()[r];
-    }
-    HYPRE_IJMatrixSetRowSizes(ij, sizes.data());
-    HYPRE_IJMatrixInitialize(ij);
-    std::vector<HYPRE_BigInt> cols(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
-    std::vector<HYPRE_BigInt> big_rows(rows.begin(), rows.end());
-    HYPRE_IJMatrixSetValues(ij, n, sizes.data(), big_rows.data(), cols.data(), a.valuePtr());
-    HYPRE_IJMatrixAssemble(ij);
-    HYPRE_ParCSRMatrix par_a;
-    HYPRE_IJMatrixGetObject(ij, reinterpret_cast<void**>(&par_a));
-
-    auto make_vector = [&](const double* values, HYPRE_IJVector& v, HYPRE_ParVector& pv) {
-      HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, &v);
-      HYPRE_IJVectorSetObjectType(v, HYPRE_PARCSR);
-      HYPRE_IJVectorInitialize(v);
-      HYPRE_IJVectorSetValues(v, n, big_rows.data(), values);
-      HYPRE_IJVectorAssemble(v);
-      HYPRE_IJVectorGetObject(v, reinterpret_cast<void**>(&pv));
-    };
-    HYPRE_IJVector ib, ix;
-    HYPRE_ParVector pb, px;
-    make_vector(b.data(), ib, pb);
-    make_vector(x.data(), ix, px);
+    // The matrix, rebuilt every solve (the unknowns change from step to step), written straight
+    // into hypre's ParCSR (no IJ interface: one copy less, in time and memory).
+    hypre_ParCSRMatrix* par_a = make_matrix(a);
+    hypre_ParVector* pb = make_vector(n, b.data());
+    hypre_ParVector* px = make_vector(n, x.data());
+    double* px_data = hypre_VectorData(hypre_ParVectorLocalVector(px));
 
     // The AMG hierarchy is rebuilt when asked (refresh_setup: every numerics.amg_reuse steps, on
     // a schedule of the step number so that a resumed run rebuilds where the original did) and
@@ -114,8 +117,11 @@ class HypreAmgCg final : public PressureSolver {
                         rebuild ? reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup)
                                 : reinterpret_cast<HYPRE_PtrToSolverFcn>(skip_setup),
                         amg_);
-    HYPRE_ParCSRPCGSetup(pcg, par_a, pb, px);
-    const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, par_a, pb, px);
+    auto* ha = reinterpret_cast<HYPRE_ParCSRMatrix>(par_a);
+    auto* hb = reinterpret_cast<HYPRE_ParVector>(pb);
+    auto* hx = reinterpret_cast<HYPRE_ParVector>(px);
+    HYPRE_ParCSRPCGSetup(pcg, ha, hb, hx);
+    const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, ha, hb, hx);
     HYPRE_Int its = 0;
     HYPRE_Real rel = 0.0;
     HYPRE_PCGGetNumIterations(pcg, &its);
@@ -127,12 +133,12 @@ class HypreAmgCg final : public PressureSolver {
     s.converged = (err == 0 || (err & HYPRE_ERROR_CONV) == 0) && rel <= tolerance_ * 1.0001 && its > 0;
     if (s.converged || rebuild) break;
     rebuild = true;
-    HYPRE_IJVectorSetValues(ix, n, big_rows.data(), x.data());  // restart from the guess
+    std::copy(x.data(), x.data() + n, px_data);  // restart from the guess
     }
-    HYPRE_IJVectorGetValues(ix, n, big_rows.data(), x.data());
-    HYPRE_IJVectorDestroy(ib);
-    HYPRE_IJVectorDestroy(ix);
-    HYPRE_IJMatrixDestroy(ij);  // the reused hierarchy keeps its own copies of the coarse levels
+    std::copy(px_data, px_data + n, x.data());
+    hypre_ParVectorDestroy(pb);
+    hypre_ParVectorDestroy(px);
+    hypre_ParCSRMatrixDestroy(par_a);  // the reused hierarchy keeps its own copies of the coarse levels
     return s;
   }
   std::string name() const override { return "amg-cg"; }
