@@ -21,14 +21,6 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# The version recorded in run.json: git describe when available.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE MPSDEM_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MPSDEM_GIT_DESCRIBE)
-  set(MPSDEM_GIT_DESCRIBE "unknown")
-endif()
-
 add_library(mpsdem_warnings INTERFACE)
 target_compile_options(mpsdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 if(MPSDEM_NATIVE)
