@@ -140,8 +140,9 @@ class Section:
         for run in [self.run] + self.others:
             cmd = " ".join(shlex.quote(c) for c in run.command("build/mpsdem"))
             info = run.info() if run.ok else {}
-            if run.ok and not info:
-                out.append("This run was stopped before its end (no run.json): the numbers cover the time it reached.")
+            if run.ok and (not info or info.get("status") == "interrupted"):
+                out.append("This run was stopped before its end: the numbers cover the time it reached"
+                           + (f" (t = {info['simulated_time_s']:.3f} s)." if info else "."))
             particles = info.get("particles", {})
             conserved = particles.get("fluid") == particles.get("fluid_at_end")
             out += ["", f"Wall time {run.wall:.0f} s (1 thread). Particles {particles.get('total', '?')}; fluid "
