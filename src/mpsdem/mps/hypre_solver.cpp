@@ -117,11 +117,8 @@ class HypreAmgCg final : public PressureSolver {
                         rebuild ? reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup)
                                 : reinterpret_cast<HYPRE_PtrToSolverFcn>(skip_setup),
                         amg_);
-    auto* ha = reinterpret_cast<HYPRE_ParCSRMatrix>(par_a);
-    auto* hb = reinterpret_cast<HYPRE_ParVector>(pb);
-    auto* hx = reinterpret_cast<HYPRE_ParVector>(px);
-    HYPRE_ParCSRPCGSetup(pcg, ha, hb, hx);
-    const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, ha, hb, hx);
+    HYPRE_ParCSRPCGSetup(pcg, par_a, pb, px);  // HYPRE_ParCSRMatrix is hypre_ParCSRMatrix*, likewise the vectors
+    const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, par_a, pb, px);
     HYPRE_Int its = 0;
     HYPRE_Real rel = 0.0;
     HYPRE_PCGGetNumIterations(pcg, &its);
