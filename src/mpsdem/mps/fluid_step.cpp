@@ -81,10 +81,11 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     auto t = timer.scope(Phase::PpeAssembly);
     divergence(ps, near, params_.w_density, params_.n0(), Range{0, n}, kAllKinds, u_star_, div_);
     assemble_pressure_system(ps, near, nl, params_, dt, div_, system_);
+    if (solver_->uses_compact_operator()) assemble_compact_operator(ps, near, params_, system_);
   }
   {
     auto t = timer.scope(Phase::PpeSolve);
-    stats.solve = solver_->solve(system_.a, system_.b, system_.x);
+    stats.solve = solver_->solve(system_.a, &system_.compact, system_.b, system_.x);
     stats.unknowns = system_.unknowns;
     if (!stats.solve.converged) {
       throw SimulationFault(

@@ -7,6 +7,7 @@
 #include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cstdlib>
 
@@ -58,22 +59,72 @@ hypre_ParVector* make_vector(HYPRE_Int n, const double* values) {
   return v;
 }
 
+// The BoomerAMG settings of both solvers (docs/performance.md has the comparisons behind them).
+HYPRE_Solver create_amg() {
+  HYPRE_Solver amg = nullptr;
+  HYPRE_BoomerAMGCreate(&amg);
+  HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
+  HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
+  HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
+  HYPRE_BoomerAMGSetAggNumLevels(amg, 1);
+  HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
+  HYPRE_BoomerAMGSetRelaxType(amg, 18);    // l1-scaled Jacobi (cheapest per cycle here)
+  HYPRE_BoomerAMGSetNumSweeps(amg, 1);
+  HYPRE_BoomerAMGSetMaxIter(amg, 1);       // one V-cycle per application: a fixed linear operator
+  HYPRE_BoomerAMGSetTol(amg, 0.0);
+  HYPRE_BoomerAMGSetPrintLevel(amg, 0);
+  return amg;
+}
+
+// The hierarchy and when to rebuild it: when asked (refresh_setup: every numerics.amg_reuse
+// steps, on a schedule of the step number so that a resumed run rebuilds where the original did)
+// or when the size changes; reused as a preconditioner in between. A solve that fails with a
+// reused hierarchy is repeated with a fresh one.
+class AmgHierarchy {
+ public:
+  AmgHierarchy() { ensure_mpi(); }
+  ~AmgHierarchy() { release(); }
+  AmgHierarchy(const AmgHierarchy&) = delete;
+  AmgHierarchy& operator=(const AmgHierarchy&) = delete;
+  // Whether the next solve of size n must build a fresh hierarchy; clears the request.
+  bool take_rebuild(HYPRE_Int n) {
+    const bool rebuild = !amg_ || refresh_ || n != last_n_;
+    refresh_ = false;
+    return rebuild;
+  }
+  HYPRE_Solver fresh(HYPRE_Int n) {
+    release();
+    amg_ = create_amg();
+    last_n_ = n;
+    return amg_;
+  }
+  HYPRE_Solver get() const { return amg_; }
+  void request_refresh() { refresh_ = true; }
+
+ private:
+  void release() {
+    if (amg_) HYPRE_BoomerAMGDestroy(amg_);
+    amg_ = nullptr;
+  }
+  HYPRE_Solver amg_ = nullptr;
+  bool refresh_ = true;
+  HYPRE_Int last_n_ = -1;
+};
+
+bool converged(double residual, double tolerance) { return residual <= tolerance * 1.0001; }
+
 class HypreAmgCg final : public PressureSolver {
  public:
-  HypreAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {
-    ensure_mpi();
-  }
-  ~HypreAmgCg() override { release(); }
+  HypreAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {}
 
-  SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+  SolveStats solve(const CsrMatrix& a, const CsrMatrix*, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats s;
     const HYPRE_Int n = static_cast<HYPRE_Int>(a.rows());
     if (n == 0) {
       s.converged = true;
       return s;
     }
-    const double bnorm = b.norm();
-    if (bnorm == 0.0) {
+    if (b.norm() == 0.0) {
       x.setZero();
       s.converged = true;
       return s;
@@ -84,79 +135,137 @@ class HypreAmgCg final : public PressureSolver {
     hypre_ParVector* pb = make_vector(n, b.data());
     hypre_ParVector* px = make_vector(n, x.data());
     double* px_data = hypre_VectorData(hypre_ParVectorLocalVector(px));
-
-    // The AMG hierarchy is rebuilt when asked (refresh_setup: every numerics.amg_reuse steps, on
-    // a schedule of the step number so that a resumed run rebuilds where the original did) and
-    // reused as a preconditioner between;
-    // a solve that fails with a reused hierarchy is repeated with a fresh one.
-    bool rebuild = !amg_ || refresh_ || n != last_n_;
-    refresh_ = false;
+    bool rebuild = amg_.take_rebuild(n);
     for (int attempt = 0; attempt < 2; ++attempt) {
-    if (rebuild) {
-      release();
-      HYPRE_BoomerAMGCreate(&amg_);
-      HYPRE_BoomerAMGSetCoarsenType(amg_, 10);       // HMIS
-      HYPRE_BoomerAMGSetInterpType(amg_, 6);         // extended+i
-      HYPRE_BoomerAMGSetPMaxElmts(amg_, 4);
-      HYPRE_BoomerAMGSetAggNumLevels(amg_, 1);
-      HYPRE_BoomerAMGSetStrongThreshold(amg_, 0.25);
-      HYPRE_BoomerAMGSetRelaxType(amg_, 18);         // l1-scaled Jacobi (cheapest per cycle here)
-      HYPRE_BoomerAMGSetNumSweeps(amg_, 1);
-      HYPRE_BoomerAMGSetMaxIter(amg_, 1);
-      HYPRE_BoomerAMGSetTol(amg_, 0.0);
-      HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
-      last_n_ = n;
-    }
-    HYPRE_Solver pcg;
-    HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &pcg);
-    HYPRE_PCGSetTol(pcg, tolerance_);
-    HYPRE_PCGSetMaxIter(pcg, max_iterations_);
-    HYPRE_PCGSetTwoNorm(pcg, 1);
-    HYPRE_PCGSetPrintLevel(pcg, 0);
-    HYPRE_PCGSetPrecond(pcg, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
-                        rebuild ? reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup)
-                                : reinterpret_cast<HYPRE_PtrToSolverFcn>(skip_setup),
-                        amg_);
-    HYPRE_ParCSRPCGSetup(pcg, par_a, pb, px);  // HYPRE_ParCSRMatrix is hypre_ParCSRMatrix*, likewise the vectors
-    const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, par_a, pb, px);
-    HYPRE_Int its = 0;
-    HYPRE_Real rel = 0.0;
-    HYPRE_PCGGetNumIterations(pcg, &its);
-    HYPRE_PCGGetFinalRelativeResidualNorm(pcg, &rel);
-    HYPRE_ClearAllErrors();
-    HYPRE_ParCSRPCGDestroy(pcg);
-    s.iterations += static_cast<int>(its);
-    s.residual = rel;
-    s.converged = (err == 0 || (err & HYPRE_ERROR_CONV) == 0) && rel <= tolerance_ * 1.0001 && its > 0;
-    if (s.converged || rebuild) break;
-    rebuild = true;
-    std::copy(x.data(), x.data() + n, px_data);  // restart from the guess
+      if (rebuild) amg_.fresh(n);
+      HYPRE_Solver pcg;
+      HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &pcg);
+      HYPRE_PCGSetTol(pcg, tolerance_);
+      HYPRE_PCGSetMaxIter(pcg, max_iterations_);
+      HYPRE_PCGSetTwoNorm(pcg, 1);
+      HYPRE_PCGSetPrintLevel(pcg, 0);
+      HYPRE_PCGSetPrecond(pcg, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
+                          rebuild ? reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup)
+                                  : reinterpret_cast<HYPRE_PtrToSolverFcn>(skip_setup),
+                          amg_.get());
+      HYPRE_ParCSRPCGSetup(pcg, par_a, pb, px);  // HYPRE_ParCSRMatrix is hypre_ParCSRMatrix*, likewise the vectors
+      const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, par_a, pb, px);
+      HYPRE_Int its = 0;
+      HYPRE_Real rel = 0.0;
+      HYPRE_PCGGetNumIterations(pcg, &its);
+      HYPRE_PCGGetFinalRelativeResidualNorm(pcg, &rel);
+      HYPRE_ClearAllErrors();
+      HYPRE_ParCSRPCGDestroy(pcg);
+      s.iterations += static_cast<int>(its);
+      s.residual = rel;
+      s.converged = (err == 0 || (err & HYPRE_ERROR_CONV) == 0) && converged(rel, tolerance_) && its > 0;
+      if (s.converged || rebuild) break;
+      rebuild = true;
+      std::copy(x.data(), x.data() + n, px_data);  // restart from the guess
     }
     std::copy(px_data, px_data + n, x.data());
     hypre_ParVectorDestroy(pb);
     hypre_ParVectorDestroy(px);
-    hypre_ParCSRMatrixDestroy(par_a);  // the reused hierarchy keeps its own copies of the coarse levels
+    hypre_ParCSRMatrixDestroy(par_a);  // a solve resets the hierarchy's finest level to its own A
     return s;
   }
-  std::string name() const override { return "amg-cg"; }
-  void refresh_setup() override { refresh_ = true; }
+  std::string name() const override { return "amg-cg-full"; }
+  void refresh_setup() override { amg_.request_refresh(); }
 
  private:
-  void release() {
-    if (amg_) HYPRE_BoomerAMGDestroy(amg_);
-    amg_ = nullptr;
-  }
   double tolerance_;
   int max_iterations_;
+  AmgHierarchy amg_;
+};
+
+// One BoomerAMG V-cycle on the compact matrix P, as an Eigen preconditioner: the hierarchy's
+// coarse levels come from the P of its setup step, the finest level is the current P.
+class AmgVCycle {
+ public:
+  template <class M>
+  AmgVCycle& analyzePattern(const M&) { return *this; }
+  template <class M>
+  AmgVCycle& factorize(const M&) { return *this; }
+  template <class M>
+  AmgVCycle& compute(const M&) { return *this; }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+
+  void bind(HYPRE_Solver amg, hypre_ParCSRMatrix* p, hypre_ParVector* r, hypre_ParVector* z) {
+    amg_ = amg, p_ = p, r_ = r, z_ = z;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& r) const {
+    const Eigen::Index n = r.size();
+    double* rd = hypre_VectorData(hypre_ParVectorLocalVector(r_));
+    double* zd = hypre_VectorData(hypre_ParVectorLocalVector(z_));
+    std::copy(r.data(), r.data() + n, rd);
+    std::fill(zd, zd + n, 0.0);
+    HYPRE_BoomerAMGSolve(amg_, p_, r_, z_);
+    return Eigen::Map<const Eigen::VectorXd>(zd, n);
+  }
+
+ private:
   HYPRE_Solver amg_ = nullptr;
-  bool refresh_ = true;
-  HYPRE_Int last_n_ = -1;
+  hypre_ParCSRMatrix* p_ = nullptr;
+  hypre_ParVector* r_ = nullptr;
+  hypre_ParVector* z_ = nullptr;
+};
+
+class CompactAmgCg final : public PressureSolver {
+ public:
+  CompactAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance) {
+    cg_.setTolerance(tolerance);
+    cg_.setMaxIterations(max_iterations);
+  }
+
+  SolveStats solve(const CsrMatrix& a, const CsrMatrix* compact, const Eigen::VectorXd& b,
+                   Eigen::VectorXd& x) override {
+    SolveStats s;
+    const HYPRE_Int n = static_cast<HYPRE_Int>(a.rows());
+    if (n == 0) {
+      s.converged = true;
+      return s;
+    }
+    if (!compact || compact->rows() != a.rows()) throw Error("amg-cg: no compact operator of the system's size");
+    hypre_ParCSRMatrix* par_p = make_matrix(*compact);
+    hypre_ParVector* r = make_vector(n, b.data());
+    hypre_ParVector* z = make_vector(n, b.data());
+    bool rebuild = amg_.take_rebuild(n);
+    const Eigen::VectorXd guess = x;
+    cg_.compute(a);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (rebuild) HYPRE_BoomerAMGSetup(amg_.fresh(n), par_p, r, z);
+      cg_.preconditioner().bind(amg_.get(), par_p, r, z);
+      x = cg_.solveWithGuess(b, guess);
+      s.iterations += static_cast<int>(cg_.iterations());
+      s.residual = cg_.error();
+      s.converged = cg_.info() == Eigen::Success && converged(s.residual, tolerance_);
+      if (s.converged || rebuild) break;
+      rebuild = true;
+    }
+    hypre_ParVectorDestroy(r);
+    hypre_ParVectorDestroy(z);
+    hypre_ParCSRMatrixDestroy(par_p);
+    return s;
+  }
+  bool uses_compact_operator() const override { return true; }
+  std::string name() const override { return "amg-cg"; }
+  void refresh_setup() override { amg_.request_refresh(); }
+
+ private:
+  double tolerance_;
+  // Lower|Upper on a row-major matrix lets Eigen run the product on several threads.
+  Eigen::ConjugateGradient<CsrMatrix, Eigen::Lower | Eigen::Upper, AmgVCycle> cg_;
+  AmgHierarchy amg_;
 };
 
 }  // namespace
 
 std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations) {
   return std::make_unique<HypreAmgCg>(tolerance, max_iterations);
+}
+
+std::unique_ptr<PressureSolver> make_compact_amg_cg(double tolerance, int max_iterations) {
+  return std::make_unique<CompactAmgCg>(tolerance, max_iterations);
 }
 
 }  // namespace mpsdem

@@ -1,12 +1,17 @@
 #pragma once
-// hypre BoomerAMG-preconditioned CG ("amg-cg"), built when hypre is found (MPSDEM_HAVE_HYPRE).
+// hypre BoomerAMG-preconditioned CG ("amg-cg", "amg-cg-full"), built when hypre is found
+// (MPSDEM_HAVE_HYPRE).
 #include <memory>
 
 #include "mpsdem/mps/pressure_solver.hpp"
 
 namespace mpsdem {
 
-// The AMG hierarchy is built on the first solve and then only after refresh_setup().
+// In both, the AMG hierarchy is built on the first solve and then only after refresh_setup().
+// "amg-cg-full": hypre's CG on A, BoomerAMG built on A.
 std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations);
+// "amg-cg": Eigen's CG on A (threaded products), one BoomerAMG V-cycle built on the compact
+// operator as the preconditioner: a hierarchy several times cheaper to build and to cycle.
+std::unique_ptr<PressureSolver> make_compact_amg_cg(double tolerance, int max_iterations);
 
 }  // namespace mpsdem

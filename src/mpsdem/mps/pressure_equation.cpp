@@ -69,6 +69,16 @@ void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl,
   }
 }
 
+// The diagonal of the decoupled rows: the compact operator's diagonal in the interior
+// ((1 + beta) 2d / lambda at re_density), so that an AMG hierarchy sees one scale in all rows;
+// with 1 instead, a particle that turns from unknown into free surface between two hierarchy
+// rebuilds spoils the reused preconditioner (iterations grew tenfold within 10 steps).
+template <int D>
+double identity_diagonal(const MpsParameters<D>& params) {
+  const double beta = params.pressure_operator == PressureOperator::Consistent ? params.laplacian_weight : 0.0;
+  return (1.0 + beta) * 2.0 * D / params.density_constants.lambda;
+}
+
 }  // namespace
 
 template <int D>
@@ -131,6 +141,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   sys.b.resize(static_cast<Eigen::Index>(slots));
   sys.x.resize(static_cast<Eigen::Index>(slots));
   const PressureSource src{params.density, dt, params.gamma_at(dt), params.n0()};
+  sys.identity_diagonal = identity_diagonal(params);
 #pragma omp parallel
   {
     std::vector<int> mark(rows, -1);
@@ -144,11 +155,13 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
         const std::size_t i = slot_particle[k];
         const std::int32_t ri = sys.row_of[i];
         if (ri < 0 || static_cast<std::size_t>(ri) >= rows) {
-          // p = 0 (free surface, dry wall) or prescribed (film): an identity row.
-          out.emplace_back(static_cast<int>(k), 1.0);
+          // p = 0 (free surface, dry wall) or prescribed (film): a decoupled row solved to 0
+          // (the prescribed values are already on the right-hand side of their neighbours and
+          // are read from the particles, not from the solution).
+          out.emplace_back(static_cast<int>(k), sys.identity_diagonal);
           outer[k + 1] = 1;
-          sys.b[static_cast<Eigen::Index>(k)] = ri >= 0 ? ps.p[i] : 0.0;
-          sys.x[static_cast<Eigen::Index>(k)] = sys.b[static_cast<Eigen::Index>(k)];
+          sys.b[static_cast<Eigen::Index>(k)] = 0.0;
+          sys.x[static_cast<Eigen::Index>(k)] = 0.0;
           continue;
         }
         const std::size_t r = static_cast<std::size_t>(ri);
@@ -224,6 +237,80 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
 }
 
 template <int D>
+void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& near,
+                               const MpsParameters<D>& params, PressureSystem<D>& sys) {
+  const std::size_t rows = sys.unknowns;
+  const std::size_t slots = static_cast<std::size_t>(sys.a.rows());
+  const auto& dc = params.density_constants;
+  const double beta = params.pressure_operator == PressureOperator::Consistent ? params.laplacian_weight : 0.0;
+  const double c = (1.0 + beta) * 2.0 * D / (dc.n0 * dc.lambda);
+  const Kernel& w = params.w_density;
+  std::vector<std::uint32_t> slot_particle(slots);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (sys.slot_of[i] >= 0) slot_particle[static_cast<std::size_t>(sys.slot_of[i])] = static_cast<std::uint32_t>(i);
+  }
+  auto unknown = [&](std::size_t i) {
+    const std::int32_t r = sys.row_of[i];
+    return r >= 0 && static_cast<std::size_t>(r) < rows;
+  };
+  // Two passes over the near list: the row lengths, then the entries in place.
+  auto& m = sys.compact;
+  m.resize(static_cast<Eigen::Index>(slots), static_cast<Eigen::Index>(slots));
+  int* outer = m.outerIndexPtr();
+  outer[0] = 0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < slots; ++k) {
+    const std::size_t i = slot_particle[k];
+    int count = 1;
+    if (unknown(i)) {
+      for (std::uint32_t j : near.of(i)) {
+        count += unknown(j) && (ps.x[j] - ps.x[i]).squaredNorm() < w.re * w.re;
+      }
+    }
+    outer[k + 1] = count;
+  }
+  for (std::size_t k = 0; k < slots; ++k) outer[k + 1] += outer[k];
+  m.resizeNonZeros(outer[slots]);
+  int* cols = m.innerIndexPtr();
+  double* vals = m.valuePtr();
+#pragma omp parallel
+  {
+  std::vector<std::pair<int, double>> row;
+#pragma omp for schedule(static)
+  for (std::size_t k = 0; k < slots; ++k) {
+    const std::size_t i = slot_particle[k];
+    int pos = outer[k];
+    double diag = sys.identity_diagonal;  // the decoupled rows (p = 0, prescribed), as in A
+    if (unknown(i)) {
+      diag = 0.0;
+      for (std::uint32_t j : near.of(i)) {
+        if (ps.kind[j] == Kind::Dummy) continue;
+        const double d2 = (ps.x[j] - ps.x[i]).squaredNorm();
+        if (d2 >= w.re * w.re) continue;
+        const double wij = w(std::sqrt(d2));
+        diag += wij;  // neighbours at p = 0 or prescribed: Dirichlet, on the diagonal only
+        if (!unknown(j)) continue;
+        cols[pos] = sys.slot_of[j];
+        vals[pos++] = -c * wij;
+      }
+      diag = diag > 0.0 ? c * diag : 1.0;  // an unknown without neighbours: any positive value
+    }
+    cols[pos] = static_cast<int>(k);
+    vals[pos++] = diag;
+    // Sorted columns in each row (the neighbour list's order is not the slots' order).
+    row.clear();
+    for (int q = outer[k]; q < pos; ++q) row.emplace_back(cols[q], vals[q]);
+    std::sort(row.begin(), row.end());
+    int q = outer[k];
+    for (const auto& [col, v] : row) {
+      cols[q] = col;
+      vals[q++] = v;
+    }
+  }
+  }
+}
+
+template <int D>
 void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
                        const MpsParameters<D>& params, const PressureSystem<D>& sys,
                        std::vector<Vec<D>>& grad) {
@@ -251,6 +338,8 @@ template void assemble_pressure_system<2>(const ParticleSet<2>&, const NeighborL
 template void assemble_pressure_system<3>(const ParticleSet<3>&, const NeighborList&, const NeighborList&,
                                           const MpsParameters<3>&, double, const std::vector<double>&,
                                           PressureSystem<3>&);
+template void assemble_compact_operator<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&, PressureSystem<2>&);
+template void assemble_compact_operator<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&, PressureSystem<3>&);
 template void pressure_gradient<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,
                                    const PressureSystem<2>&, std::vector<Vec<2>>&);
 template void pressure_gradient<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&,

@@ -36,9 +36,12 @@ struct DivergenceOperator {
 template <int D>
 struct PressureSystem {
   // The linear system, one slot per non-dummy particle in particle order; slots of particles
-  // that are not unknowns are identity rows holding their value (0 or the film pressure).
+  // that are not unknowns are decoupled rows (a diagonal, b = 0: their pressure, 0 or the film's,
+  // is not read from the solution).
   CsrMatrix a;                             // [1/m^2]
-  Eigen::VectorXd b;                       // [Pa/m^2] (identity rows: Pa)
+  CsrMatrix compact;                       // [1/m^2] eq. 6 at re_density, same slots (for preconditioners)
+  Eigen::VectorXd b;                       // [Pa/m^2] (decoupled rows: 0)
+  double identity_diagonal = 1.0;          // [1/m^2] of the decoupled rows (p = 0, prescribed)
   Eigen::VectorXd x;                       // [Pa], warm start on entry to the solver
   std::vector<std::int32_t> slot_of;       // particle -> slot, -1 for dummies
   // The rows of eq. 8 and of D: unknowns first, then prescribed (film) pressures.
@@ -68,6 +71,15 @@ template <int D>
 void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near, const NeighborList& nl,
                               const MpsParameters<D>& params, double dt,
                               const std::vector<double>& divergence, PressureSystem<D>& sys);
+
+// sys.compact: eq. 6 with the number-density kernel (re_density: about a quarter of the
+// consistent operator's non-zeros), scaled by 1 + laplacian_weight like A's smooth part, with A's
+// unknowns and identity rows; symmetric positive definite and close to A in spectrum, so an AMG
+// hierarchy built on it preconditions A about as well as one built on A (docs/theory.md).
+// Called after assemble_pressure_system, which sets the slots and rows.
+template <int D>
+void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& near,
+                               const MpsParameters<D>& params, PressureSystem<D>& sys);
 
 // grad p at the fluid particles, the one that matches the assembled operator: -D^T p for the
 // consistent operator, eq. 4 (dummies carrying their wall particle's pressure) for the Laplacian.

@@ -17,7 +17,7 @@ class EigenCg final : public PressureSolver {
     cg_.setTolerance(tolerance);
     cg_.setMaxIterations(max_iterations);
   }
-  SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+  SolveStats solve(const CsrMatrix& a, const CsrMatrix*, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats s;
     if (a.rows() == 0) {
       s.converged = true;
@@ -47,7 +47,7 @@ class EigenCg final : public PressureSolver {
 
 std::string default_pressure_solver() {
 #ifdef MPSDEM_HAVE_HYPRE
-  return "amg-cg";  // 2.1x faster than cg-jacobi on the 20k dam break (docs/performance.md)
+  return "amg-cg";  // the fastest on the 20k dam break (docs/performance.md)
 #else
   return "cg-jacobi";
 #endif
@@ -55,7 +55,7 @@ std::string default_pressure_solver() {
 
 std::vector<std::string> pressure_solver_names() {
 #ifdef MPSDEM_HAVE_HYPRE
-  return {"cg-jacobi", "cg-ic", "amg-cg"};
+  return {"cg-jacobi", "cg-ic", "amg-cg", "amg-cg-full"};
 #else
   return {"cg-jacobi", "cg-ic"};
 #endif
@@ -64,8 +64,8 @@ std::vector<std::string> pressure_solver_names() {
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
                                                      int max_iterations) {
 #ifdef MPSDEM_HAVE_HYPRE
-  if (name == "amg-cg") return make_hypre_amg_cg(tolerance, max_iterations);
-#else
+  if (name == "amg-cg") return make_compact_amg_cg(tolerance, max_iterations);
+  if (name == "amg-cg-full") return make_hypre_amg_cg(tolerance, max_iterations);
 #endif
   if (name == "cg-ic") {
     return std::make_unique<EigenCg<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>>(
