@@ -111,10 +111,10 @@ TEST(Hydrostatic, Box3D) {
   const auto r = run_hydrostatic<3>("hydrostatic_3d", 0.1, 0.1, {});
   std::printf("hydrostatic 3D: floor p / rho g H = %.4f, profile L2 = %.4f (per particle %.4f), floor noise = %.4f\n",
               r.floor_ratio, r.profile_l2, r.particle_l2, r.noise);
-  // Targets 2 % and 3 %; measured +2.1 % and 6.2 % at 10 layers (the p = 0 top layer alone is
-  // 2.8 %; layered errors below it, docs/validation.md): held at the looser guards until the 3D
-  // operator improves.
-  EXPECT_NEAR(r.floor_ratio, 1.0, testing::tolerance("hydrostatic_3d", "floor_pressure", "guard"));
+  // Targets 2 % and 3 %; measured +0.03 % and 5.4 % at 10 layers (the p = 0 top layer alone is
+  // 2.8 %; layered errors below it, docs/validation.md): the profile held at the looser guard
+  // until the 3D operator improves.
+  EXPECT_NEAR(r.floor_ratio, 1.0, testing::tolerance("hydrostatic_3d", "floor_pressure"));
   EXPECT_LT(r.profile_l2, testing::tolerance("hydrostatic_3d", "profile", "guard"));
   EXPECT_FALSE(r.leaked);
   EXPECT_FALSE(r.false_surface);

@@ -80,12 +80,23 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
   {
     auto t = timer.scope(Phase::PpeAssembly);
     divergence(ps, near, params_.w_density, params_.n0(), Range{0, n}, kAllKinds, u_star_, div_);
-    assemble_pressure_system(ps, near, nl, params_, dt, div_, system_);
+    assemble_pressure_system(ps, near, nl, params_, dt, div_, system_, solver_->needs_matrix());
     if (solver_->uses_compact_operator()) assemble_compact_operator(ps, near, params_, system_);
   }
   {
     auto t = timer.scope(Phase::PpeSolve);
-    stats.solve = solver_->solve(system_.a, &system_.compact, system_.b, system_.x);
+    PressureOperatorView op;
+    op.size = system_.b.size();
+    op.compact = solver_->uses_compact_operator() ? &system_.compact : nullptr;
+    if (system_.assembled) {
+      op.matrix = &system_.a;
+      op.apply = [this](const Eigen::VectorXd& x, Eigen::VectorXd& y) { y.noalias() = system_.a * x; };
+    } else {
+      op.apply = [this](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+        apply_pressure_operator(system_, x, y, operator_scratch_);
+      };
+    }
+    stats.solve = solver_->solve(op, system_.b, system_.x);
     stats.unknowns = system_.unknowns;
     if (!stats.solve.converged) {
       throw SimulationFault(

@@ -43,6 +43,7 @@ class FluidSolver {
   std::unique_ptr<PressureSolver> solver_;
   PressureSystem<D> system_;
   std::vector<Vec<D>> u_star_, lap_u_, grad_p_;
+  std::vector<Vec<D>> operator_scratch_;  // for the matrix-free PPE product
   std::vector<double> div_;
 };
 

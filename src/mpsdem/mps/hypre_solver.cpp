@@ -7,11 +7,11 @@
 #include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
-#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cstdlib>
 
 #include "mpsdem/core/error.hpp"
+#include "mpsdem/mps/conjugate_gradient.hpp"
 
 namespace mpsdem {
 
@@ -117,13 +117,15 @@ class HypreAmgCg final : public PressureSolver {
  public:
   HypreAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {}
 
-  SolveStats solve(const CsrMatrix& a, const CsrMatrix*, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+  SolveStats solve(const PressureOperatorView& op, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats s;
-    const HYPRE_Int n = static_cast<HYPRE_Int>(a.rows());
+    const HYPRE_Int n = static_cast<HYPRE_Int>(op.size);
     if (n == 0) {
       s.converged = true;
       return s;
     }
+    if (!op.matrix) throw Error("amg-cg-full: the system matrix was not assembled");
+    const CsrMatrix& a = *op.matrix;
     if (b.norm() == 0.0) {
       x.setZero();
       s.converged = true;
@@ -178,83 +180,57 @@ class HypreAmgCg final : public PressureSolver {
   AmgHierarchy amg_;
 };
 
-// One BoomerAMG V-cycle on the compact matrix P, as an Eigen preconditioner: the hierarchy's
-// coarse levels come from the P of its setup step, the finest level is the current P.
-class AmgVCycle {
- public:
-  template <class M>
-  AmgVCycle& analyzePattern(const M&) { return *this; }
-  template <class M>
-  AmgVCycle& factorize(const M&) { return *this; }
-  template <class M>
-  AmgVCycle& compute(const M&) { return *this; }
-  Eigen::ComputationInfo info() const { return Eigen::Success; }
-
-  void bind(HYPRE_Solver amg, hypre_ParCSRMatrix* p, hypre_ParVector* r, hypre_ParVector* z) {
-    amg_ = amg, p_ = p, r_ = r, z_ = z;
-  }
-  Eigen::VectorXd solve(const Eigen::VectorXd& r) const {
-    const Eigen::Index n = r.size();
-    double* rd = hypre_VectorData(hypre_ParVectorLocalVector(r_));
-    double* zd = hypre_VectorData(hypre_ParVectorLocalVector(z_));
-    std::copy(r.data(), r.data() + n, rd);
-    std::fill(zd, zd + n, 0.0);
-    HYPRE_BoomerAMGSolve(amg_, p_, r_, z_);
-    return Eigen::Map<const Eigen::VectorXd>(zd, n);
-  }
-
- private:
-  HYPRE_Solver amg_ = nullptr;
-  hypre_ParCSRMatrix* p_ = nullptr;
-  hypre_ParVector* r_ = nullptr;
-  hypre_ParVector* z_ = nullptr;
-};
-
+// CG of our own on A (its product threaded, A possibly matrix-free), preconditioned by one
+// BoomerAMG V-cycle on the compact matrix P: the hierarchy's coarse levels come from the P of its
+// setup step, its finest level is the current P.
 class CompactAmgCg final : public PressureSolver {
  public:
-  CompactAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance) {
-    cg_.setTolerance(tolerance);
-    cg_.setMaxIterations(max_iterations);
-  }
+  CompactAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {}
 
-  SolveStats solve(const CsrMatrix& a, const CsrMatrix* compact, const Eigen::VectorXd& b,
-                   Eigen::VectorXd& x) override {
+  SolveStats solve(const PressureOperatorView& op, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats s;
-    const HYPRE_Int n = static_cast<HYPRE_Int>(a.rows());
+    const HYPRE_Int n = static_cast<HYPRE_Int>(op.size);
     if (n == 0) {
       s.converged = true;
       return s;
     }
-    if (!compact || compact->rows() != a.rows()) throw Error("amg-cg: no compact operator of the system's size");
-    hypre_ParCSRMatrix* par_p = make_matrix(*compact);
-    hypre_ParVector* r = make_vector(n, b.data());
-    hypre_ParVector* z = make_vector(n, b.data());
+    if (!op.compact || op.compact->rows() != op.size) throw Error("amg-cg: no compact operator of the system's size");
+    hypre_ParCSRMatrix* par_p = make_matrix(*op.compact);
+    hypre_ParVector* hr = make_vector(n, b.data());
+    hypre_ParVector* hz = make_vector(n, b.data());
+    double* hr_data = hypre_VectorData(hypre_ParVectorLocalVector(hr));
+    double* hz_data = hypre_VectorData(hypre_ParVectorLocalVector(hz));
+    auto vcycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+      std::copy(r.data(), r.data() + n, hr_data);
+      std::fill(hz_data, hz_data + n, 0.0);
+      HYPRE_BoomerAMGSolve(amg_.get(), par_p, hr, hz);
+      std::copy(hz_data, hz_data + n, z.data());
+    };
     bool rebuild = amg_.take_rebuild(n);
     const Eigen::VectorXd guess = x;
-    cg_.compute(a);
     for (int attempt = 0; attempt < 2; ++attempt) {
-      if (rebuild) HYPRE_BoomerAMGSetup(amg_.fresh(n), par_p, r, z);
-      cg_.preconditioner().bind(amg_.get(), par_p, r, z);
-      x = cg_.solveWithGuess(b, guess);
-      s.iterations += static_cast<int>(cg_.iterations());
-      s.residual = cg_.error();
-      s.converged = cg_.info() == Eigen::Success && converged(s.residual, tolerance_);
+      if (rebuild) HYPRE_BoomerAMGSetup(amg_.fresh(n), par_p, hr, hz);
+      x = guess;
+      const SolveStats one = preconditioned_cg(op.apply, vcycle, b, x, tolerance_, max_iterations_);
+      s.iterations += one.iterations;
+      s.residual = one.residual;
+      s.converged = one.converged;
       if (s.converged || rebuild) break;
       rebuild = true;
     }
-    hypre_ParVectorDestroy(r);
-    hypre_ParVectorDestroy(z);
+    hypre_ParVectorDestroy(hr);
+    hypre_ParVectorDestroy(hz);
     hypre_ParCSRMatrixDestroy(par_p);
     return s;
   }
+  bool needs_matrix() const override { return false; }
   bool uses_compact_operator() const override { return true; }
   std::string name() const override { return "amg-cg"; }
   void refresh_setup() override { amg_.request_refresh(); }
 
  private:
   double tolerance_;
-  // Lower|Upper on a row-major matrix lets Eigen run the product on several threads.
-  Eigen::ConjugateGradient<CsrMatrix, Eigen::Lower | Eigen::Upper, AmgVCycle> cg_;
+  int max_iterations_;
   AmgHierarchy amg_;
 };
 

@@ -79,20 +79,74 @@ double identity_diagonal(const MpsParameters<D>& params) {
   return (1.0 + beta) * 2.0 * D / params.density_constants.lambda;
 }
 
+// b and the warm start x of the consistent system without its matrix: the prescribed (film)
+// pressures' share of D D^T p and of the stabiliser moved to the right-hand side, as the
+// assembled path does entry by entry.
+template <int D>
+void assemble_right_hand_side(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w_lap,
+                              double c_lap, const PressureSource& src, const std::vector<double>& divergence,
+                              PressureSystem<D>& sys) {
+  const std::size_t rows = sys.unknowns;
+  const bool prescribed = sys.particle_of.size() > rows;
+  const auto& op = sys.div;
+  const std::size_t fb = sys.fluid_begin;
+  const std::size_t nf = ps.size() - fb;
+  std::vector<Vec<D>> g_prescribed;  // D^T over the prescribed rows: their pressures' gradient
+  if (prescribed) {
+    g_prescribed.assign(nf, Vec<D>::Zero());
+#pragma omp parallel for schedule(static)
+    for (std::size_t f = 0; f < nf; ++f) {
+      for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
+        if (op.t_row[q] >= rows) g_prescribed[f] += ps.p[sys.particle_of[op.t_row[q]]] * op.t_coef[q];
+      }
+    }
+  }
+  const std::size_t slots = sys.slot_particle.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < slots; ++k) {
+    const std::size_t i = sys.slot_particle[k];
+    const std::int32_t ri = sys.row_of[i];
+    const auto e = static_cast<Eigen::Index>(k);
+    if (ri < 0 || static_cast<std::size_t>(ri) >= rows) {
+      sys.b[e] = 0.0;
+      sys.x[e] = 0.0;
+      continue;
+    }
+    double known = 0.0;
+    if (prescribed) {
+      const std::size_t r = static_cast<std::size_t>(ri);
+      for (std::size_t q = op.offsets[r]; q < op.offsets[r + 1]; ++q) known -= op.coef[q].dot(g_prescribed[op.fluid[q] - fb]);
+      for (std::uint32_t j : near.of(i)) {
+        const std::int32_t rj = sys.row_of[j];
+        if (rj < 0 || static_cast<std::size_t>(rj) < rows) continue;
+        known += c_lap * w_lap((ps.x[j] - ps.x[i]).norm()) * ps.p[j];
+      }
+    }
+    sys.b[e] = -mixed_source(src, divergence[i], ps.n[i]) + known;
+    sys.x[e] = ps.p[i];
+  }
+}
+
 }  // namespace
 
 template <int D>
 void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near, const NeighborList& nl,
                               const MpsParameters<D>& params, double dt,
-                              const std::vector<double>& divergence, PressureSystem<D>& sys) {
+                              const std::vector<double>& divergence, PressureSystem<D>& sys,
+                              bool with_matrix) {
   number_unknowns(ps, sys);
   const std::size_t rows = sys.unknowns;
   const std::size_t all_rows = sys.particle_of.size();
   const bool consistent = params.pressure_operator == PressureOperator::Consistent;
   const double beta = consistent ? params.laplacian_weight : 1.0;
-  const auto& lc = params.laplacian_constants;
+  // The eq. 6 part: for the consistent operator a stabiliser at re_density (the compact
+  // operator's stencil, inside D D^T's: no extra non-zeros, and the matrix-free product needs no
+  // second matrix), for the paper's operator eq. 6 itself at re_laplacian.
+  if (!consistent) with_matrix = true;
+  const LatticeConstants& lc = consistent ? params.density_constants : params.laplacian_constants;
   const double c_lap = beta * 2.0 * D / (lc.n0 * lc.lambda);
-  const Kernel& w_lap = params.w_laplacian;
+  const Kernel& w_lap = consistent ? params.w_density : params.w_laplacian;
+  const NeighborList& lap_list = consistent ? near : nl;
 
   // Transpose of D: for each fluid particle, the rows (and coefficients) that see it.
   auto& t_off = sys.div.t_offsets;
@@ -123,13 +177,26 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   // the unknowns' rows carry eq. 8, the others are identities holding their prescribed value.
   const std::size_t n = ps.size();
   sys.slot_of.assign(n, -1);
-  std::vector<std::uint32_t> slot_particle;
+  auto& slot_particle = sys.slot_particle;
+  slot_particle.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] == Kind::Dummy) continue;
     sys.slot_of[i] = static_cast<std::int32_t>(slot_particle.size());
     slot_particle.push_back(static_cast<std::uint32_t>(i));
   }
   const std::size_t slots = slot_particle.size();
+  sys.fluid_begin = fb;
+  sys.stabiliser_share = consistent ? beta / (1.0 + beta) : 0.0;
+  sys.assembled = with_matrix;
+  sys.identity_diagonal = identity_diagonal(params);
+  sys.b.resize(static_cast<Eigen::Index>(slots));
+  sys.x.resize(static_cast<Eigen::Index>(slots));
+  const PressureSource src{params.density, dt, params.gamma_at(dt), params.n0()};
+  if (!with_matrix) {
+    sys.a = CsrMatrix();  // not kept: its memory is most of the solver's
+    assemble_right_hand_side(ps, near, w_lap, c_lap, src, divergence, sys);
+    return;
+  }
 
   // Row-by-row accumulation (Gustavson): A = D D^T + c_lap * (eq. 6 pattern), straight into CSR.
   // One pass: blocks of rows (dynamically shared among threads) write their sorted entries into
@@ -138,10 +205,6 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   const std::size_t blocks = (slots + kBlock - 1) / kBlock;
   std::vector<std::vector<std::pair<int, double>>> block_entries(blocks);
   std::vector<int> outer(slots + 1, 0);
-  sys.b.resize(static_cast<Eigen::Index>(slots));
-  sys.x.resize(static_cast<Eigen::Index>(slots));
-  const PressureSource src{params.density, dt, params.gamma_at(dt), params.n0()};
-  sys.identity_diagonal = identity_diagonal(params);
 #pragma omp parallel
   {
     std::vector<int> mark(rows, -1);
@@ -193,7 +256,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
         }
         if (c_lap > 0.0) {
           double diag = 0.0;
-          for (std::uint32_t j : nl.of(i)) {
+          for (std::uint32_t j : lap_list.of(i)) {
             if (ps.kind[j] == Kind::Dummy) continue;
             const double wij = w_lap((ps.x[j] - ps.x[i]).norm());
             if (wij == 0.0) continue;
@@ -240,15 +303,12 @@ template <int D>
 void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& near,
                                const MpsParameters<D>& params, PressureSystem<D>& sys) {
   const std::size_t rows = sys.unknowns;
-  const std::size_t slots = static_cast<std::size_t>(sys.a.rows());
+  const std::size_t slots = sys.slot_particle.size();
   const auto& dc = params.density_constants;
   const double beta = params.pressure_operator == PressureOperator::Consistent ? params.laplacian_weight : 0.0;
   const double c = (1.0 + beta) * 2.0 * D / (dc.n0 * dc.lambda);
   const Kernel& w = params.w_density;
-  std::vector<std::uint32_t> slot_particle(slots);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (sys.slot_of[i] >= 0) slot_particle[static_cast<std::size_t>(sys.slot_of[i])] = static_cast<std::uint32_t>(i);
-  }
+  const auto& slot_particle = sys.slot_particle;
   auto unknown = [&](std::size_t i) {
     const std::int32_t r = sys.row_of[i];
     return r >= 0 && static_cast<std::size_t>(r) < rows;
@@ -311,6 +371,44 @@ void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& nea
 }
 
 template <int D>
+void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                             std::vector<Vec<D>>& scratch) {
+  const std::size_t rows = sys.unknowns;
+  const auto& op = sys.div;
+  const std::size_t nf = op.t_offsets.size() - 1;
+  const std::size_t fb = sys.fluid_begin;
+  // g = D^T x over the unknown rows: the (negative) pressure gradient at every fluid particle.
+  scratch.resize(nf);
+#pragma omp parallel for schedule(static)
+  for (std::size_t f = 0; f < nf; ++f) {
+    Vec<D> g = Vec<D>::Zero();
+    for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
+      const std::uint32_t r = op.t_row[q];
+      if (r < rows) g += x[sys.slot_of[sys.particle_of[r]]] * op.t_coef[q];
+    }
+    scratch[f] = g;
+  }
+  // The stabiliser is beta / (1 + beta) of the compact operator on the unknowns' rows.
+  y.noalias() = sys.compact * x;
+  y *= sys.stabiliser_share;
+  const std::size_t slots = sys.slot_particle.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < slots; ++k) {
+    const std::int32_t r = sys.row_of[sys.slot_particle[k]];
+    const auto e = static_cast<Eigen::Index>(k);
+    if (r < 0 || static_cast<std::size_t>(r) >= rows) {
+      y[e] = sys.identity_diagonal * x[e];
+      continue;
+    }
+    double dd = 0.0;
+    for (std::size_t q = op.offsets[static_cast<std::size_t>(r)]; q < op.offsets[static_cast<std::size_t>(r) + 1]; ++q) {
+      dd += op.coef[q].dot(scratch[op.fluid[q] - fb]);
+    }
+    y[e] += dd;
+  }
+}
+
+template <int D>
 void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
                        const MpsParameters<D>& params, const PressureSystem<D>& sys,
                        std::vector<Vec<D>>& grad) {
@@ -334,10 +432,14 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
 
 template void assemble_pressure_system<2>(const ParticleSet<2>&, const NeighborList&, const NeighborList&,
                                           const MpsParameters<2>&, double, const std::vector<double>&,
-                                          PressureSystem<2>&);
+                                          PressureSystem<2>&, bool);
 template void assemble_pressure_system<3>(const ParticleSet<3>&, const NeighborList&, const NeighborList&,
                                           const MpsParameters<3>&, double, const std::vector<double>&,
-                                          PressureSystem<3>&);
+                                          PressureSystem<3>&, bool);
+template void apply_pressure_operator<2>(const PressureSystem<2>&, const Eigen::VectorXd&, Eigen::VectorXd&,
+                                         std::vector<Vec<2>>&);
+template void apply_pressure_operator<3>(const PressureSystem<3>&, const Eigen::VectorXd&, Eigen::VectorXd&,
+                                         std::vector<Vec<3>>&);
 template void assemble_compact_operator<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&, PressureSystem<2>&);
 template void assemble_compact_operator<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&, PressureSystem<3>&);
 template void pressure_gradient<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,

@@ -38,12 +38,18 @@ struct PressureSystem {
   // The linear system, one slot per non-dummy particle in particle order; slots of particles
   // that are not unknowns are decoupled rows (a diagonal, b = 0: their pressure, 0 or the film's,
   // is not read from the solution).
-  CsrMatrix a;                             // [1/m^2]
-  CsrMatrix compact;                       // [1/m^2] eq. 6 at re_density, same slots (for preconditioners)
+  // A = D D^T + beta eq. 6 (consistent) or eq. 6 (laplacian), assembled only when asked: the
+  // consistent A is also the product apply_pressure_operator computes from div and compact.
+  bool assembled = true;
+  CsrMatrix a;                             // [1/m^2], empty when not assembled
+  CsrMatrix compact;                       // [1/m^2] eq. 6 at re_density, same slots (see below)
+  double stabiliser_share = 0.0;           // beta / (1 + beta): A's eq. 6 part is this much of compact
   Eigen::VectorXd b;                       // [Pa/m^2] (decoupled rows: 0)
   double identity_diagonal = 1.0;          // [1/m^2] of the decoupled rows (p = 0, prescribed)
   Eigen::VectorXd x;                       // [Pa], warm start on entry to the solver
   std::vector<std::int32_t> slot_of;       // particle -> slot, -1 for dummies
+  std::vector<std::uint32_t> slot_particle;  // slot -> particle
+  std::size_t fluid_begin = 0;             // of the particle set the system was built for
   // The rows of eq. 8 and of D: unknowns first, then prescribed (film) pressures.
   std::size_t unknowns = 0;                // rows [0, unknowns) are solved
   std::vector<std::int32_t> row_of;        // particle -> row, -1 when p = 0 or a dummy
@@ -67,10 +73,21 @@ inline double mixed_source(const PressureSource& s, double div_u, double n) {
 // divergence: <div u*>_i of eq. 5 for every particle; ps.n and ps.surface at the predicted
 // positions. x is set to the particles' current pressure (warm start).
 // near: pairs within re_density; nl: pairs within re_laplacian.
+// with_matrix: assemble A (solvers that need its entries); without, only D, b and x (the
+// consistent operator's product then comes from apply_pressure_operator, after
+// assemble_compact_operator). The paper's "laplacian" operator is always assembled.
 template <int D>
 void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near, const NeighborList& nl,
                               const MpsParameters<D>& params, double dt,
-                              const std::vector<double>& divergence, PressureSystem<D>& sys);
+                              const std::vector<double>& divergence, PressureSystem<D>& sys,
+                              bool with_matrix = true);
+
+// y = A x for the consistent operator without its matrix: D (D^T x) over the unknowns' rows plus
+// stabiliser_share times the compact operator, the decoupled rows' diagonal; scratch: per-fluid
+// work space. Equal to the assembled A x up to round-off (tests/unit/test_pressure_operator.cpp).
+template <int D>
+void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                             std::vector<Vec<D>>& scratch);
 
 // sys.compact: eq. 6 with the number-density kernel (re_density: about a quarter of the
 // consistent operator's non-zeros), scaled by 1 + laplacian_weight like A's smooth part, with A's

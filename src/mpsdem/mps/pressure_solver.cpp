@@ -17,13 +17,14 @@ class EigenCg final : public PressureSolver {
     cg_.setTolerance(tolerance);
     cg_.setMaxIterations(max_iterations);
   }
-  SolveStats solve(const CsrMatrix& a, const CsrMatrix*, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+  SolveStats solve(const PressureOperatorView& op, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats s;
-    if (a.rows() == 0) {
+    if (op.size == 0) {
       s.converged = true;
       return s;
     }
-    cg_.compute(a);
+    if (!op.matrix) throw Error(name_ + ": the system matrix was not assembled");
+    cg_.compute(*op.matrix);
     if (cg_.info() != Eigen::Success) {
       s.converged = false;
       s.residual = std::numeric_limits<double>::infinity();

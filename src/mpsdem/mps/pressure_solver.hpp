@@ -1,6 +1,7 @@
 #pragma once
 // The linear solver behind the pressure Poisson equation, selectable by name.
 #include <Eigen/SparseCore>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,14 +16,23 @@ struct SolveStats {
   bool converged = false;
 };
 
+// The symmetric positive definite A of a solve: as a matrix when it was assembled, always as a
+// product, and a sparser SPD matrix close to A in spectrum (same size, same decoupled rows) on
+// which a solver may build its preconditioner.
+struct PressureOperatorView {
+  const CsrMatrix* matrix = nullptr;                                     // A, or nullptr
+  std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)> apply;  // y = A x
+  const CsrMatrix* compact = nullptr;                                    // or nullptr
+  Eigen::Index size = 0;
+};
+
 class PressureSolver {
  public:
   virtual ~PressureSolver() = default;
-  // Solves A x = b for symmetric positive definite A; x holds the initial guess on entry.
-  // compact: a sparser SPD matrix close to A in spectrum (same size, same identity rows), on which
-  // a solver may build its preconditioner; required when uses_compact_operator(), else ignored.
-  virtual SolveStats solve(const CsrMatrix& a, const CsrMatrix* compact, const Eigen::VectorXd& b,
-                           Eigen::VectorXd& x) = 0;
+  // Solves A x = b; x holds the initial guess on entry. a.matrix is set when needs_matrix(),
+  // a.compact when uses_compact_operator().
+  virtual SolveStats solve(const PressureOperatorView& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+  virtual bool needs_matrix() const { return true; }
   virtual bool uses_compact_operator() const { return false; }
   virtual std::string name() const = 0;
   // Solvers with an expensive setup (AMG) reuse it across solves until this is called.

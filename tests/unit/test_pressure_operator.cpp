@@ -1,0 +1,109 @@
+// The consistent PPE operator without its matrix (apply_pressure_operator) against the assembled
+// matrix, on a disordered block of water over a floor with free-surface and film particles.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "mpsdem/mps/operators.hpp"
+#include "mpsdem/mps/pressure_equation.hpp"
+#include "mpsdem/neighbors/neighbor_list.hpp"
+
+namespace mpsdem {
+namespace {
+
+struct Block {
+  ParticleSet<2> ps;
+  MpsParameters<2> params;
+  NeighborList near, all;
+  std::vector<double> div;
+};
+
+Block make_block() {
+  Block b;
+  const double h = 0.01;
+  b.params.spacing = h;
+  b.params.gravity = Vec<2>(0.0, -9.81);
+  b.params.laplacian_weight = 0.7;
+  b.params.finalize();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.15 * h, 0.15 * h), pressure(0.0, 800.0);
+  auto& ps = b.ps;
+  // Floor: one wall row and three dummy rows, 16 wide; then 12 x 8 fluid, disordered.
+  for (int layer = 0; layer < 4; ++layer) {
+    for (int i = -2; i < 14; ++i) {
+      const Vec<2> x((i + 0.5) * h, -(layer + 0.5) * h);
+      if (layer == 0) {
+        ps.add(x, Kind::Wall, kNoBody, Vec<2>(0.0, 1.0));
+      } else {
+        ps.add(x, Kind::Dummy, kNoBody, Vec<2>::Zero(), static_cast<std::int32_t>(i + 2));
+      }
+    }
+  }
+  ps.fluid_begin = ps.size();
+  for (int j = 0; j < 8; ++j) {
+    for (int i = 0; i < 12; ++i) ps.add(Vec<2>((i + 0.5) * h + jitter(rng), (j + 0.5) * h + jitter(rng)), Kind::Fluid);
+  }
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.p[i] = pressure(rng);
+    ps.v[i] = ps.is_fluid(i) ? Vec<2>(jitter(rng) * 10.0, jitter(rng) * 10.0) : Vec<2>::Zero();
+    ps.surface[i] = ps.is_fluid(i) && ps.x[i].y() > 7.0 * h;  // the top row
+  }
+  ps.film[3] = ps.film[4] = 1;  // two floor particles with a prescribed pressure
+  NeighborSearch<2> near(b.params.w_density.re, 0.0), all(b.params.w_laplacian.re, 0.0);
+  near.update(ps.x, true);
+  all.update(ps.x, true);
+  b.near = near.list();
+  b.all = all.list();
+  number_density(ps, b.near, b.params.w_density, Range{0, ps.size()}, kAllKinds, ps.n);
+  b.div.resize(ps.size());
+  divergence(ps, b.near, b.params.w_density, b.params.n0(), Range{0, ps.size()}, kAllKinds, ps.v, b.div);
+  return b;
+}
+
+TEST(PressureOperator, MatrixFreeProductEqualsTheAssembledMatrix) {
+  Block blk = make_block();
+  PressureSystem<2> assembled, free;
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, assembled, true);
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, free, false);
+  assemble_compact_operator(blk.ps, blk.near, blk.params, free);
+  ASSERT_TRUE(assembled.assembled);
+  ASSERT_FALSE(free.assembled);
+  ASSERT_EQ(assembled.b.size(), free.b.size());
+  ASSERT_GT(assembled.unknowns, 50u);
+  ASSERT_GT(assembled.particle_of.size(), assembled.unknowns);  // prescribed (film) rows exist
+  // The right-hand sides (with the film pressures moved over) and the warm starts agree.
+  EXPECT_LT((assembled.b - free.b).norm(), 1e-12 * assembled.b.norm());
+  EXPECT_EQ(assembled.x, free.x);
+  // And so does the product, on random vectors.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Vec<2>> scratch;
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd x(assembled.b.size()), y;
+    for (Eigen::Index k = 0; k < x.size(); ++k) x[k] = normal(rng);
+    const Eigen::VectorXd ya = assembled.a * x;
+    apply_pressure_operator(free, x, y, scratch);
+    EXPECT_LT((ya - y).norm(), 1e-12 * ya.norm()) << "trial " << trial;
+  }
+}
+
+TEST(PressureOperator, CompactOperatorIsSymmetricWithTheDecoupledRows) {
+  Block blk = make_block();
+  PressureSystem<2> sys;
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, sys, true);
+  assemble_compact_operator(blk.ps, blk.near, blk.params, sys);
+  const Eigen::MatrixXd p = Eigen::MatrixXd(sys.compact);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(sys.a);
+  EXPECT_LT((p - p.transpose()).norm(), 1e-12 * p.norm());
+  // Same decoupled rows as A, with the same diagonal.
+  for (Eigen::Index k = 0; k < a.rows(); ++k) {
+    if (a.row(k).cwiseAbs().sum() == std::abs(a(k, k))) {
+      EXPECT_DOUBLE_EQ(p(k, k), a(k, k)) << "slot " << k;
+    }
+  }
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p).eigenvalues().minCoeff(), 0.0);
+}
+
+}  // namespace
+}  // namespace mpsdem
