@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <random>
 
 #include "mpsdem/mps/operators.hpp"
 #include "mpsdem/mps/pressure_equation.hpp"
+#include "mpsdem/mps/pressure_solver.hpp"
 #include "mpsdem/neighbors/neighbor_list.hpp"
 
 namespace mpsdem {
@@ -86,6 +88,36 @@ TEST(PressureOperator, MatrixFreeProductEqualsTheAssembledMatrix) {
     apply_pressure_operator(free, x, y, scratch);
     EXPECT_LT((ya - y).norm(), 1e-12 * ya.norm()) << "trial " << trial;
   }
+}
+
+// The default solver (matrix-free, AMG on the compact operator) and CG with a diagonal
+// preconditioner on the assembled matrix reach the same pressures.
+TEST(PressureOperator, SolversAgreeOnTheMatrixFreeAndTheAssembledSystem) {
+  const auto names = pressure_solver_names();
+  if (std::find(names.begin(), names.end(), "amg-cg") == names.end()) GTEST_SKIP() << "built without hypre";
+  Block blk = make_block();
+  PressureSystem<2> assembled, free;
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, assembled, true);
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, free, false);
+  assemble_compact_operator(blk.ps, blk.near, blk.params, free);
+  auto amg = make_pressure_solver("amg-cg", 1e-10, 500);
+  auto jacobi = make_pressure_solver("cg-jacobi", 1e-10, 5000);
+  ASSERT_FALSE(amg->needs_matrix());
+  std::vector<Vec<2>> scratch;
+  PressureOperatorView op_free;
+  op_free.size = free.b.size();
+  op_free.compact = &free.compact;
+  op_free.apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { apply_pressure_operator(free, x, y, scratch); };
+  PressureOperatorView op_assembled;
+  op_assembled.size = assembled.b.size();
+  op_assembled.matrix = &assembled.a;
+  op_assembled.apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { y.noalias() = assembled.a * x; };
+  const SolveStats sa = amg->solve(op_free, free.b, free.x);
+  const SolveStats sj = jacobi->solve(op_assembled, assembled.b, assembled.x);
+  ASSERT_TRUE(sa.converged);
+  ASSERT_TRUE(sj.converged);
+  EXPECT_LT(sa.iterations, sj.iterations);
+  EXPECT_LT((free.x - assembled.x).norm(), 1e-7 * assembled.x.norm());
 }
 
 TEST(PressureOperator, CompactOperatorIsSymmetricWithTheDecoupledRows) {

@@ -113,9 +113,21 @@ class AmgHierarchy {
 
 bool converged(double residual, double tolerance) { return residual <= tolerance * 1.0001; }
 
-class HypreAmgCg final : public PressureSolver {
+// What both AMG solvers share: the stopping rule and the reused hierarchy.
+class AmgSolver : public PressureSolver {
  public:
-  HypreAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {}
+  AmgSolver(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {}
+  void refresh_setup() override { amg_.request_refresh(); }
+
+ protected:
+  double tolerance_;
+  int max_iterations_;
+  AmgHierarchy amg_;
+};
+
+class HypreAmgCg final : public AmgSolver {
+ public:
+  using AmgSolver::AmgSolver;
 
   SolveStats solve(const PressureOperatorView& op, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats s;
@@ -172,28 +184,19 @@ class HypreAmgCg final : public PressureSolver {
     return s;
   }
   std::string name() const override { return "amg-cg-full"; }
-  void refresh_setup() override { amg_.request_refresh(); }
-
- private:
-  double tolerance_;
-  int max_iterations_;
-  AmgHierarchy amg_;
 };
 
 // CG of our own on A (its product threaded, A possibly matrix-free), preconditioned by one
 // BoomerAMG V-cycle on the compact matrix P: the hierarchy's coarse levels come from the P of its
 // setup step, its finest level is the current P.
-class CompactAmgCg final : public PressureSolver {
+class CompactAmgCg final : public AmgSolver {
  public:
-  CompactAmgCg(double tolerance, int max_iterations) : tolerance_(tolerance), max_iterations_(max_iterations) {}
+  using AmgSolver::AmgSolver;
 
   SolveStats solve(const PressureOperatorView& op, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
-    SolveStats s;
     const HYPRE_Int n = static_cast<HYPRE_Int>(op.size);
-    if (n == 0) {
-      s.converged = true;
-      return s;
-    }
+    if (n == 0) return SolveStats{0, 0.0, true};
+    SolveStats s;
     if (!op.compact || op.compact->rows() != op.size) throw Error("amg-cg: no compact operator of the system's size");
     hypre_ParCSRMatrix* par_p = make_matrix(*op.compact);
     hypre_ParVector* hr = make_vector(n, b.data());
@@ -226,12 +229,6 @@ class CompactAmgCg final : public PressureSolver {
   bool needs_matrix() const override { return false; }
   bool uses_compact_operator() const override { return true; }
   std::string name() const override { return "amg-cg"; }
-  void refresh_setup() override { amg_.request_refresh(); }
-
- private:
-  double tolerance_;
-  int max_iterations_;
-  AmgHierarchy amg_;
 };
 
 }  // namespace

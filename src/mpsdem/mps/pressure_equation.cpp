@@ -174,7 +174,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
 
   // The linear system has one row per non-dummy particle, in particle order (so its size and
   // numbering only change when particles do, and a solver may reuse its setup across steps):
-  // the unknowns' rows carry eq. 8, the others are identities holding their prescribed value.
+  // the unknowns' rows carry eq. 8, the others are decoupled (see identity_diagonal).
   const std::size_t n = ps.size();
   sys.slot_of.assign(n, -1);
   auto& slot_particle = sys.slot_particle;
