@@ -51,6 +51,35 @@ hypre_ParCSRMatrix* make_matrix(const CsrMatrix& a) {
   return m;
 }
 
+// A view of the compact matrix, whose rows already hold the diagonal first
+// (assemble_compact_operator): hypre reads our arrays in place, no copy (about 160 B per particle
+// at 13 non-zeros per row).
+hypre_ParCSRMatrix* make_matrix_view(const CsrMatrix& a) {
+  static_assert(sizeof(HYPRE_Int) == sizeof(int) && sizeof(HYPRE_Real) == sizeof(double));
+  const HYPRE_Int n = static_cast<HYPRE_Int>(a.rows());
+  const HYPRE_Int nnz = static_cast<HYPRE_Int>(a.nonZeros());
+  for (HYPRE_Int i = 0; i < n; ++i) {
+    const HYPRE_Int first = a.outerIndexPtr()[i];
+    if (first == a.outerIndexPtr()[i + 1] || a.innerIndexPtr()[first] != i) {
+      throw Error("amg-cg: the compact operator's rows must start with their diagonal");
+    }
+  }
+  HYPRE_BigInt starts[2] = {0, n};
+  // Created empty, so that hypre allocates only the row offsets (its destructor frees those
+  // whoever owns the data); the columns and values are ours, not freed by hypre.
+  hypre_ParCSRMatrix* m = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, 0, 0);
+  hypre_ParCSRMatrixInitialize(m);
+  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(m);
+  std::copy(a.outerIndexPtr(), a.outerIndexPtr() + n + 1, hypre_CSRMatrixI(diag));
+  hypre_CSRMatrixOwnsData(diag) = 0;
+  hypre_CSRMatrixJ(diag) = const_cast<HYPRE_Int*>(a.innerIndexPtr());
+  hypre_CSRMatrixData(diag) = const_cast<HYPRE_Real*>(a.valuePtr());
+  hypre_CSRMatrixNumNonzeros(diag) = nnz;
+  hypre_CSRMatrixSetRownnz(diag);
+  hypre_ParCSRMatrixSetNumNonzeros(m);
+  return m;
+}
+
 hypre_ParVector* make_vector(HYPRE_Int n, const double* values) {
   HYPRE_BigInt starts[2] = {0, n};
   hypre_ParVector* v = hypre_ParVectorCreate(MPI_COMM_SELF, n, starts);
@@ -198,7 +227,7 @@ class CompactAmgCg final : public AmgSolver {
     if (n == 0) return SolveStats{0, 0.0, true};
     SolveStats s;
     if (!op.compact || op.compact->rows() != op.size) throw Error("amg-cg: no compact operator of the system's size");
-    hypre_ParCSRMatrix* par_p = make_matrix(*op.compact);
+    hypre_ParCSRMatrix* par_p = make_matrix_view(*op.compact);
     hypre_ParVector* hr = make_vector(n, b.data());
     hypre_ParVector* hz = make_vector(n, b.data());
     double* hr_data = hypre_VectorData(hypre_ParVectorLocalVector(hr));

@@ -357,10 +357,15 @@ void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& nea
     }
     cols[pos] = static_cast<int>(k);
     vals[pos++] = diag;
-    // Sorted columns in each row (the neighbour list's order is not the slots' order).
+    // In each row the diagonal first, then the other columns sorted: hypre's layout, so that the
+    // AMG preconditioner can use this matrix in place (the neighbour list's order is not the
+    // slots' order).
     row.clear();
     for (int q = outer[k]; q < pos; ++q) row.emplace_back(cols[q], vals[q]);
-    std::sort(row.begin(), row.end());
+    const int self = static_cast<int>(k);
+    std::sort(row.begin(), row.end(), [self](const auto& a, const auto& b) {
+      return std::make_pair(a.first != self, a.first) < std::make_pair(b.first != self, b.first);
+    });
     int q = outer[k];
     for (const auto& [col, v] : row) {
       cols[q] = col;
