@@ -23,23 +23,26 @@ std::vector<Wrench<D>> pressure_loads(const ParticleSet<D>& ps, const std::vecto
 }
 
 template <int D>
-std::vector<Wrench<D>> viscous_loads(const ParticleSet<D>& ps, const NeighborList& nl,
+std::vector<Wrench<D>> viscous_loads(const ParticleSet<D>& ps, const typename NeighborSearch<D>::Within& nbrs,
                                      const std::vector<RigidBody<D>>& bodies, const MpsParameters<D>& params) {
   std::vector<Wrench<D>> out(bodies.size());
   if (params.viscosity == 0.0) return out;
   const auto& lc = params.laplacian_constants;
   // Force on fluid particle i from body particle j: rho V nu 2d/(n0 lambda) (u_j - u_i) W_ij, with
-  // V = l0^d; the body receives the opposite.
+  // V = l0^d; the body receives the opposite. Summed over the body's particles (few) and their
+  // fluid neighbours.
   const double c = params.density * std::pow(params.spacing, D) * params.viscosity * 2.0 * D / (lc.n0 * lc.lambda);
-  for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
-    for (std::uint32_t j : nl.of(i)) {
-      const std::int32_t b = ps.body[j];
-      if (b < 0 || ps.kind[j] == Kind::Fluid) continue;
-      const double w = params.w_laplacian((ps.x[j] - ps.x[i]).norm());
-      if (w == 0.0) continue;
-      const Vec<D> f = c * w * (ps.v[i] - ps.v[j]);
-      out[b].force += f;
-      out[b].moment += cross(Vec<D>(ps.x[j] - bodies[b].state.position), f);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    for (std::size_t j = bodies[b].begin; j < bodies[b].end; ++j) {
+      if (ps.kind[j] == Kind::Fluid) continue;
+      nbrs.visit(j, [&](std::uint32_t i) {
+        if (ps.kind[i] != Kind::Fluid) return;
+        const double w = params.w_laplacian((ps.x[j] - ps.x[i]).norm());
+        if (w == 0.0) return;
+        const Vec<D> f = c * w * (ps.v[i] - ps.v[j]);
+        out[b].force += f;
+        out[b].moment += cross(Vec<D>(ps.x[j] - bodies[b].state.position), f);
+      });
     }
   }
   return out;
@@ -47,9 +50,9 @@ std::vector<Wrench<D>> viscous_loads(const ParticleSet<D>& ps, const NeighborLis
 
 template std::vector<Wrench<2>> pressure_loads<2>(const ParticleSet<2>&, const std::vector<RigidBody<2>>&);
 template std::vector<Wrench<3>> pressure_loads<3>(const ParticleSet<3>&, const std::vector<RigidBody<3>>&);
-template std::vector<Wrench<2>> viscous_loads<2>(const ParticleSet<2>&, const NeighborList&,
+template std::vector<Wrench<2>> viscous_loads<2>(const ParticleSet<2>&, const NeighborSearch<2>::Within&,
                                                  const std::vector<RigidBody<2>>&, const MpsParameters<2>&);
-template std::vector<Wrench<3>> viscous_loads<3>(const ParticleSet<3>&, const NeighborList&,
+template std::vector<Wrench<3>> viscous_loads<3>(const ParticleSet<3>&, const NeighborSearch<3>::Within&,
                                                  const std::vector<RigidBody<3>>&, const MpsParameters<3>&);
 
 }  // namespace mpsdem

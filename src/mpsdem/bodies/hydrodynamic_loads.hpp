@@ -13,8 +13,9 @@ namespace mpsdem {
 template <int D>
 std::vector<Wrench<D>> pressure_loads(const ParticleSet<D>& ps, const std::vector<RigidBody<D>>& bodies);
 
+// nbrs: pairs within re_laplacian.
 template <int D>
-std::vector<Wrench<D>> viscous_loads(const ParticleSet<D>& ps, const NeighborList& nl,
+std::vector<Wrench<D>> viscous_loads(const ParticleSet<D>& ps, const typename NeighborSearch<D>::Within& nbrs,
                                      const std::vector<RigidBody<D>>& bodies, const MpsParameters<D>& params);
 
 }  // namespace mpsdem

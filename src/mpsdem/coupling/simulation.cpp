@@ -18,7 +18,7 @@ Simulation<D>::Simulation(Scene<D> scene)
               scene_.spec.mps.w_density.re) {
   auto& ps = scene_.particles;
   search_.update(ps.x, true);
-  fluid_.update_density_and_surface(ps, search_.near_list());
+  fluid_.update_density_and_surface(ps, search_.list());
   // The domain: the solids' bounding box with a margin, and one extra box height above for splashes.
   Vec<D> lo = Vec<D>::Constant(1e300), hi = Vec<D>::Constant(-1e300);
   const std::size_t fixed_end = scene_.bodies.empty() ? ps.fluid_begin : scene_.bodies.front().begin;
@@ -120,7 +120,7 @@ void Simulation<D>::step_bodies(double dt) {
   const auto& spec = scene_.spec;
   const std::size_t nb = bodies.size();
   const auto pressure = pressure_loads(ps, bodies);
-  const auto viscous = viscous_loads(ps, search_.list(), bodies, spec.mps);
+  const auto viscous = viscous_loads(ps, search_.within(ps.x, spec.mps.w_laplacian.re), bodies, spec.mps);
   // The explicit coupling of a body with the incompressible fluid is unstable (a step-to-step sign
   // flip of the load) when the fluid's added mass exceeds the body's. The bodies move with the
   // fluid load relaxed as F_used += w (F - F_used), w = M / (M + C rho_f V): exactly the scheme

@@ -8,7 +8,8 @@
 namespace mpsdem {
 
 template <int D>
-ContactFilmStats apply_contact_film(ParticleSet<D>& ps, const NeighborList& nl, double contact_radius,
+ContactFilmStats apply_contact_film(ParticleSet<D>& ps, const typename NeighborSearch<D>::Within& nbrs,
+                                    double contact_radius,
                                     double density, const Vec<D>& gravity, double half_spacing) {
   ContactFilmStats stats;
   const std::size_t solids = ps.fluid_begin;
@@ -16,12 +17,11 @@ ContactFilmStats apply_contact_film(ParticleSet<D>& ps, const NeighborList& nl, 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < solids; ++i) {
     if (ps.kind[i] != Kind::Wall) continue;
-    for (std::uint32_t j : nl.of(i)) {
-      if (j < solids && ps.body[j] != ps.body[i] && (ps.x[j] - ps.x[i]).norm() < contact_radius) {
-        ps.film[i] = 1;
-        break;
-      }
-    }
+    bool touching = false;
+    nbrs.visit(i, [&](std::uint32_t j) {
+      touching = touching || (j < solids && ps.body[j] != ps.body[i] && (ps.x[j] - ps.x[i]).norm() < contact_radius);
+    });
+    ps.film[i] = touching;
   }
   // Wet wall particles of each solid: in the pressure equation at this step, with their last
   // solved pressure.
@@ -69,7 +69,7 @@ ContactFilmStats apply_contact_film(ParticleSet<D>& ps, const NeighborList& nl, 
   return stats;
 }
 
-template ContactFilmStats apply_contact_film<2>(ParticleSet<2>&, const NeighborList&, double, double, const Vec<2>&, double);
-template ContactFilmStats apply_contact_film<3>(ParticleSet<3>&, const NeighborList&, double, double, const Vec<3>&, double);
+template ContactFilmStats apply_contact_film<2>(ParticleSet<2>&, const NeighborSearch<2>::Within&, double, double, const Vec<2>&, double);
+template ContactFilmStats apply_contact_film<3>(ParticleSet<3>&, const NeighborSearch<3>::Within&, double, double, const Vec<3>&, double);
 
 }  // namespace mpsdem

@@ -20,7 +20,8 @@ struct ContactFilmStats {
 // contact_radius: a wall particle with a particle of another solid closer than this is in
 // contact. Sets ps.film, ps.surface and ps.p of those particles.
 template <int D>
-ContactFilmStats apply_contact_film(ParticleSet<D>& ps, const NeighborList& nl, double contact_radius,
-                                    double density, const Vec<D>& gravity, double half_spacing);
+ContactFilmStats apply_contact_film(ParticleSet<D>& ps, const typename NeighborSearch<D>::Within& nbrs,
+                                    double contact_radius, double density, const Vec<D>& gravity,
+                                    double half_spacing);
 
 }  // namespace mpsdem

@@ -32,7 +32,6 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
   const std::size_t fb = ps.fluid_begin;
   const auto& lc = params_.laplacian_constants;
   u_star_.resize(n);
-  lap_u_.resize(n);
   grad_p_.resize(n);
   div_.resize(n);
 
@@ -44,8 +43,8 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
   }
   {
     auto t = timer.scope(Phase::Explicit);
-    laplacian(ps, search.list(), params_.w_laplacian, lc.n0, lc.lambda, Range{fb, n}, kAllKinds, ps.v,
-              lap_u_);
+    laplacian(ps, search.within(ps.x, params_.w_laplacian.re), params_.w_laplacian, lc.n0, lc.lambda,
+              Range{fb, n}, kAllKinds, ps.v, u_star_);  // lap u, for the moment
     const double nu = params_.viscosity;
     const Vec<D> g = params_.gravity;
 #pragma omp parallel for schedule(static)
@@ -54,7 +53,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
         u_star_[i] = ps.v[i];
         continue;
       }
-      u_star_[i] = ps.v[i] + dt * (nu * lap_u_[i] + g);
+      u_star_[i] = ps.v[i] + dt * (nu * u_star_[i] + g);
       ps.x[i] += dt * u_star_[i];
     }
   }
@@ -62,8 +61,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     auto t = timer.scope(Phase::Neighbors);
     stats.neighbor_rebuild = search.update(ps.x) || stats.neighbor_rebuild;
   }
-  const auto& nl = search.list();        // within the largest radius
-  const auto& near = search.near_list();  // within re_density
+  const auto& near = search.list();  // within re_density
 
   // 2. Number density n* and free surface at the predicted positions.
   {
@@ -71,8 +69,8 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     update_density_and_surface(ps, near);
     if (params_.contact_film) {
       stats.film_particles =
-          apply_contact_film(ps, nl, params_.film_radius(), params_.density, params_.gravity,
-                             0.5 * params_.spacing).film;
+          apply_contact_film(ps, search.within(ps.x, params_.film_radius()), params_.film_radius(),
+                             params_.density, params_.gravity, 0.5 * params_.spacing).film;
     }
   }
 
@@ -80,7 +78,12 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
   {
     auto t = timer.scope(Phase::PpeAssembly);
     divergence(ps, near, params_.w_density, params_.n0(), Range{0, n}, kAllKinds, u_star_, div_);
-    assemble_pressure_system(ps, near, nl, params_, dt, div_, system_, solver_->needs_matrix());
+    // The paper's operator (eq. 6 at re_laplacian) needs the long pairs as a list; the default
+    // operator does not, and none is stored for it.
+    const NeighborList long_pairs = params_.pressure_operator == PressureOperator::Laplacian
+                                        ? search.list_within(ps.x, params_.w_laplacian.re)
+                                        : NeighborList{};
+    assemble_pressure_system(ps, near, long_pairs, params_, dt, div_, system_, solver_->needs_matrix());
     if (solver_->uses_compact_operator()) assemble_compact_operator(ps, near, params_, system_);
   }
   {
@@ -93,7 +96,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
       op.apply = [this](const Eigen::VectorXd& x, Eigen::VectorXd& y) { y.noalias() = system_.a * x; };
     } else {
       op.apply = [this](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
-        apply_pressure_operator(system_, x, y, operator_scratch_);
+        apply_pressure_operator(system_, x, y, grad_p_);  // free until the correction
       };
     }
     stats.solve = solver_->solve(op, system_.b, system_.x);
@@ -129,6 +132,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     stats.surface_particles = surface;
 
     // 5. Correction: u = u* - dt/rho grad p, r = r* + dt (u - u*).
+    grad_p_.resize(n);  // the solve used it as scratch (no reallocation: it held n before)
     pressure_gradient(ps, near, params_, system_, grad_p_);
     const double c = dt / params_.density;
 #pragma omp parallel for schedule(static)

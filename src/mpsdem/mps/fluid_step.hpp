@@ -42,8 +42,8 @@ class FluidSolver {
   MpsParameters<D> params_;
   std::unique_ptr<PressureSolver> solver_;
   PressureSystem<D> system_;
-  std::vector<Vec<D>> u_star_, lap_u_, grad_p_;
-  std::vector<Vec<D>> operator_scratch_;  // for the matrix-free PPE product
+  std::vector<Vec<D>> u_star_;  // holds lap u until u* is formed
+  std::vector<Vec<D>> grad_p_;  // also the matrix-free PPE product's scratch during the solve
   std::vector<double> div_;
 };
 

@@ -82,20 +82,20 @@ void divergence(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& 
 }
 
 // Eq. 6: <lap phi>_i = 2d/(n0 lambda) sum_j (phi_j - phi_i) W(r_ij); phi scalar or vector.
-template <int D, class T>
-void laplacian(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& w, double n0,
+// Neighbours: a NeighborList or NeighborSearch::Within (anything with visit(i, f)).
+template <int D, class T, class Neighbors>
+void laplacian(const ParticleSet<D>& ps, const Neighbors& nbrs, const Kernel& w, double n0,
                double lambda, Range r, KindMask from, const std::vector<T>& phi,
                std::vector<T>& out) {
   const double c = 2.0 * D / (n0 * lambda);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = r.begin; i < r.end; ++i) {
     T s = phi[i] - phi[i];  // zero of the right type and size
-    for (std::uint32_t j : nl.of(i)) {
-      if (!from.has(ps.kind[j])) continue;
+    nbrs.visit(i, [&](std::uint32_t j) {
+      if (!from.has(ps.kind[j])) return;
       const double wij = w((ps.x[j] - ps.x[i]).norm());
-      if (wij == 0.0) continue;
-      s += (phi[j] - phi[i]) * wij;
-    }
+      if (wij != 0.0) s += (phi[j] - phi[i]) * wij;
+    });
     out[i] = c * s;
   }
 }

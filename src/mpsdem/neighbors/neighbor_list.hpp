@@ -1,6 +1,8 @@
 #pragma once
-// Compact (CSR) neighbour list built from a cell-linked list, with a Verlet skin: it holds every
-// pair closer than cutoff + skin, so it stays valid until some particle has moved skin/2.
+// Cell-linked neighbour search with a Verlet skin, and the compact (CSR) list of the short-range
+// pairs it stores: every pair closer than list_cutoff + skin, valid until some particle has moved
+// skin/2; longer-range pairs are visited through the cells.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -18,25 +20,56 @@ struct NeighborList {
   std::span<const std::uint32_t> of(std::size_t i) const {
     return {index.data() + offsets[i], offsets[i + 1] - offsets[i]};
   }
+  // f(j) for every listed neighbour j of i (the interface NeighborSearch::Within shares).
+  template <class F>
+  void visit(std::size_t i, F&& f) const {
+    for (std::uint32_t j : of(i)) f(j);
+  }
 };
 
 template <int D>
 class NeighborSearch {
  public:
-  // cutoff: the largest interaction radius; skin: extra margin that lets the list be reused;
-  // near_cutoff (optional, <= cutoff): a second, shorter list for the short-range operators.
-  NeighborSearch(double cutoff, double skin, double near_cutoff = 0.0);
+  // cutoff: the largest interaction radius (of `within`); skin: extra margin that lets the cells
+  // and the list be reused; list_cutoff (optional, <= cutoff): the radius of the stored list, the
+  // short-range operators' (cutoff when not given). Pairs out to cutoff are not stored but
+  // visited through the cells (`within`): a list at the Laplacian's 4 l0 would hold some 55
+  // neighbours (220 B) per particle in 2D, for the viscous term alone.
+  NeighborSearch(double cutoff, double skin, double list_cutoff = 0.0);
 
-  // Rebuilds the list when particles were added/removed or any moved more than skin/2 since the
-  // last build. Returns true when it rebuilt.
+  // Rebuilds the cells and the list when particles were added/removed or any moved more than
+  // skin/2 since the last build. Returns true when it rebuilt.
   bool update(const std::vector<Vec<D>>& x, bool force = false);
 
+  // Pairs within list_cutoff + skin, each row in ascending index order.
   const NeighborList& list() const { return list_; }
-  // Pairs within near_cutoff + skin (the full list when no near cutoff was given).
-  const NeighborList& near_list() const { return near_cutoff_ > 0.0 ? near_ : list_; }
   double cutoff() const { return cutoff_; }
   double radius() const { return cutoff_ + skin_; }
   std::size_t builds() const { return builds_; }
+
+  // The neighbours of i within `radius` (<= cutoff) at positions x, which must be those the
+  // particles have now (each within skin/2 of the last build, as update() ensures), visited
+  // through the cells of the last build in cell order.
+  class Within {
+   public:
+    Within(const NeighborSearch& s, const std::vector<Vec<D>>& x, double radius)
+        : s_(s), x_(x), r2_(radius * radius) {}
+    template <class F>
+    void visit(std::size_t i, F&& f) const {
+      const Vec<D>& xi = x_[i];
+      s_.visit_cells(i, [&](std::uint32_t j) {
+        if (j != i && (x_[j] - xi).squaredNorm() < r2_) f(j);
+      });
+    }
+
+   private:
+    const NeighborSearch& s_;
+    const std::vector<Vec<D>>& x_;
+    double r2_;
+  };
+  Within within(const std::vector<Vec<D>>& x, double radius) const { return Within(*this, x, radius); }
+  // The pairs within `radius` as a stored list (for the rare users that need one).
+  NeighborList list_within(const std::vector<Vec<D>>& x, double radius) const;
 
   // For checkpoints: the positions of the last build, and a rebuild at such positions (the list
   // is a function of them alone, so a resumed run gets the very list the interrupted one had).
@@ -51,14 +84,45 @@ class NeighborSearch {
 
  private:
   void build(const std::vector<Vec<D>>& x);
+  IVec<D> cell_coord(const Vec<D>& p) const {
+    IVec<D> c;
+    for (int d = 0; d < D; ++d) c[d] = std::min(dims_[d] - 1, static_cast<int>((p[d] - lo_[d]) / radius()));
+    return c;
+  }
+  std::size_t linear(const IVec<D>& c) const {
+    std::size_t k = 0;
+    for (int d = D - 1; d >= 0; --d) k = k * static_cast<std::size_t>(dims_[d]) + c[d];
+    return k;
+  }
+  // f(j) for every particle j (i included) in the 3^D cells around i's cell at the last build.
+  template <class F>
+  void visit_cells(std::size_t i, F&& f) const {
+    const IVec<D> c = cell_coord(x_at_build_[i]);
+    IVec<D> lo_c, hi_c;
+    for (int d = 0; d < D; ++d) {
+      lo_c[d] = std::max(0, c[d] - 1);
+      hi_c[d] = std::min(dims_[d] - 1, c[d] + 1);
+    }
+    IVec<D> k = lo_c;
+    while (true) {
+      const std::size_t cell = linear(k);
+      for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) f(sorted_[s]);
+      int d = 0;
+      while (d < D && ++k[d] > hi_c[d]) {
+        k[d] = lo_c[d];
+        ++d;
+      }
+      if (d == D) break;
+    }
+  }
 
   double cutoff_;
   double skin_;
-  double near_cutoff_;
+  double list_cutoff_;
   NeighborList list_;
-  NeighborList near_;
   std::vector<Vec<D>> x_at_build_;
-  std::vector<std::uint32_t> cell_of_;
+  Vec<D> lo_ = Vec<D>::Zero();
+  IVec<D> dims_ = IVec<D>::Ones();
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> sorted_;
   std::size_t builds_ = 0;

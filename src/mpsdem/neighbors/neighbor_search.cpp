@@ -8,8 +8,8 @@
 namespace mpsdem {
 
 template <int D>
-NeighborSearch<D>::NeighborSearch(double cutoff, double skin, double near_cutoff)
-    : cutoff_(cutoff), skin_(skin), near_cutoff_(near_cutoff < cutoff ? near_cutoff : 0.0) {
+NeighborSearch<D>::NeighborSearch(double cutoff, double skin, double list_cutoff)
+    : cutoff_(cutoff), skin_(skin), list_cutoff_(list_cutoff > 0.0 && list_cutoff < cutoff ? list_cutoff : cutoff) {
   if (!(cutoff > 0.0) || !(skin >= 0.0)) throw Error("NeighborSearch: cutoff must be > 0, skin >= 0");
 }
 
@@ -41,106 +41,59 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x) {
     lo = lo.cwiseMin(xi);
     hi = hi.cwiseMax(xi);
   }
-  IVec<D> dims;
   std::size_t cells = 1;
   for (int d = 0; d < D; ++d) {
     const double extent = n ? hi[d] - lo[d] : 0.0;
     if (!std::isfinite(extent)) throw Error("NeighborSearch: non-finite particle position");
-    dims[d] = std::max(1, static_cast<int>(std::floor(extent / h)) + 1);
-    cells *= static_cast<std::size_t>(dims[d]);
+    dims_[d] = std::max(1, static_cast<int>(std::floor(extent / h)) + 1);
+    cells *= static_cast<std::size_t>(dims_[d]);
   }
   if (cells > 8 * n + 1024 && cells > (std::size_t{1} << 28)) {
     throw Error("NeighborSearch: particles spread over a domain too large for the cell grid");
   }
-  auto cell_coord = [&](const Vec<D>& p) {
-    IVec<D> c;
-    for (int d = 0; d < D; ++d) {
-      c[d] = std::min(dims[d] - 1, static_cast<int>((p[d] - lo[d]) / h));
-    }
-    return c;
-  };
-  auto linear = [&](const IVec<D>& c) {
-    std::size_t k = 0;
-    for (int d = D - 1; d >= 0; --d) k = k * static_cast<std::size_t>(dims[d]) + c[d];
-    return k;
-  };
+  lo_ = n ? lo : Vec<D>::Zero();
+  x_at_build_ = x;
 
-  // Counting sort of particles by cell.
-  cell_of_.resize(n);
+  // Counting sort of particles by cell (ascending index within a cell).
+  std::vector<std::uint32_t> cell_of(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) cell_of_[i] = static_cast<std::uint32_t>(linear(cell_coord(x[i])));
+  for (std::size_t i = 0; i < n; ++i) cell_of[i] = static_cast<std::uint32_t>(linear(cell_coord(x[i])));
   cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
+  list_ = list_within(x, list_cutoff_ + skin_);
+  ++builds_;
+}
 
-  // Two passes over the 3^D neighbouring cells: count, then fill, so the CSR is exact and the
-  // result does not depend on the thread count.
-  const double h2 = h * h;
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const IVec<D> c = cell_coord(x[i]);
-    IVec<D> lo_c, hi_c;
-    for (int d = 0; d < D; ++d) {
-      lo_c[d] = std::max(0, c[d] - 1);
-      hi_c[d] = std::min(dims[d] - 1, c[d] + 1);
-    }
-    IVec<D> k = lo_c;
-    while (true) {
-      const std::size_t cell = linear(k);
-      for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-        const std::uint32_t j = sorted_[s];
-        if (j != i && (x[j] - x[i]).squaredNorm() < h2) emit(j);
-      }
-      int d = 0;
-      while (d < D && ++k[d] > hi_c[d]) {
-        k[d] = lo_c[d];
-        ++d;
-      }
-      if (d == D) break;
-    }
-  };
-  list_.offsets.assign(n + 1, 0);
+template <int D>
+NeighborList NeighborSearch<D>::list_within(const std::vector<Vec<D>>& x, double radius) const {
+  // Two passes over the cells: count, then fill, so the CSR is exact and the result does not
+  // depend on the thread count; each row sorted by index.
+  const std::size_t n = x.size();
+  const Within near = within(x, radius);
+  NeighborList out;
+  out.offsets.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t count = 0;
-    visit(i, [&](std::uint32_t) { ++count; });
-    list_.offsets[i + 1] = count;
+    near.visit(i, [&](std::uint32_t) { ++count; });
+    out.offsets[i + 1] = count;
   }
-  for (std::size_t i = 0; i < n; ++i) list_.offsets[i + 1] += list_.offsets[i];
-  list_.index.resize(list_.offsets[n]);
+  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  out.index.resize(out.offsets[n]);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    std::size_t k = list_.offsets[i];
-    visit(i, [&](std::uint32_t j) { list_.index[k++] = j; });
-    std::sort(list_.index.begin() + static_cast<std::ptrdiff_t>(list_.offsets[i]),
-              list_.index.begin() + static_cast<std::ptrdiff_t>(list_.offsets[i + 1]));
+    std::size_t k = out.offsets[i];
+    near.visit(i, [&](std::uint32_t j) { out.index[k++] = j; });
+    std::sort(out.index.begin() + static_cast<std::ptrdiff_t>(out.offsets[i]),
+              out.index.begin() + static_cast<std::ptrdiff_t>(out.offsets[i + 1]));
   }
-  if (near_cutoff_ > 0.0) {
-    // The near list: the same pairs filtered by the shorter radius (same order).
-    const double r2 = (near_cutoff_ + skin_) * (near_cutoff_ + skin_);
-    near_.offsets.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::size_t c = 0;
-      for (std::uint32_t j : list_.of(i)) c += (x[j] - x[i]).squaredNorm() < r2;
-      near_.offsets[i + 1] = c;
-    }
-    for (std::size_t i = 0; i < n; ++i) near_.offsets[i + 1] += near_.offsets[i];
-    near_.index.resize(near_.offsets[n]);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::size_t k = near_.offsets[i];
-      for (std::uint32_t j : list_.of(i)) {
-        if ((x[j] - x[i]).squaredNorm() < r2) near_.index[k++] = j;
-      }
-    }
-  }
-  x_at_build_ = x;
-  ++builds_;
+  return out;
 }
 
 template <int D>
