@@ -86,7 +86,7 @@ class NeighborSearch {
   void build(const std::vector<Vec<D>>& x);
   IVec<D> cell_coord(const Vec<D>& p) const {
     IVec<D> c;
-    for (int d = 0; d < D; ++d) c[d] = std::min(dims_[d] - 1, static_cast<int>((p[d] - lo_[d]) / radius()));
+    for (int d = 0; d < D; ++d) c[d] = std::min(dims_[d] - 1, static_cast<int>((p[d] - lo_[d]) / cell_size()));
     return c;
   }
   std::size_t linear(const IVec<D>& c) const {
@@ -94,14 +94,17 @@ class NeighborSearch {
     for (int d = D - 1; d >= 0; --d) k = k * static_cast<std::size_t>(dims_[d]) + c[d];
     return k;
   }
-  // f(j) for every particle j (i included) in the 3^D cells around i's cell at the last build.
+  // Cells of half the search radius, visited 2 deep: 5^D cells of (r/2)^D hold fewer particles
+  // than 3^D cells of r^D (in 2D 110 against 160 candidates per particle, in 3D 560 against 970).
+  double cell_size() const { return 0.5 * radius(); }
+  // f(j) for every particle j (i included) in the 5^D cells around i's cell at the last build.
   template <class F>
   void visit_cells(std::size_t i, F&& f) const {
     const IVec<D> c = cell_coord(x_at_build_[i]);
     IVec<D> lo_c, hi_c;
     for (int d = 0; d < D; ++d) {
-      lo_c[d] = std::max(0, c[d] - 1);
-      hi_c[d] = std::min(dims_[d] - 1, c[d] + 1);
+      lo_c[d] = std::max(0, c[d] - 2);
+      hi_c[d] = std::min(dims_[d] - 1, c[d] + 2);
     }
     IVec<D> k = lo_c;
     while (true) {

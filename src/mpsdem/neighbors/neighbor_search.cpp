@@ -34,7 +34,7 @@ template <int D>
 void NeighborSearch<D>::build(const std::vector<Vec<D>>& x) {
   const std::size_t n = x.size();
   if (n > std::numeric_limits<std::uint32_t>::max()) throw Error("NeighborSearch: too many particles");
-  const double h = radius();
+  const double h = cell_size();
   Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::max());
   Vec<D> hi = Vec<D>::Constant(std::numeric_limits<double>::lowest());
   for (const auto& xi : x) {
