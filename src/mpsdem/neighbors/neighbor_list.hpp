@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "mpsdem/core/error.hpp"
 #include "mpsdem/core/vec.hpp"
 
 namespace mpsdem {
@@ -67,7 +68,12 @@ class NeighborSearch {
     const std::vector<Vec<D>>& x_;
     double r2_;
   };
-  Within within(const std::vector<Vec<D>>& x, double radius) const { return Within(*this, x, radius); }
+  Within within(const std::vector<Vec<D>>& x, double radius) const {
+    if (radius > cutoff_ * (1.0 + 1e-12) || x.size() != x_at_build_.size()) {
+      throw Error("NeighborSearch::within: radius beyond the cutoff, or positions of other particles");
+    }
+    return Within(*this, x, radius);
+  }
   // The pairs within `radius` as a stored list (for the rare users that need one).
   NeighborList list_within(const std::vector<Vec<D>>& x, double radius) const;
 

@@ -75,7 +75,7 @@ NeighborList NeighborSearch<D>::list_within(const std::vector<Vec<D>>& x, double
   // Two passes over the cells: count, then fill, so the CSR is exact and the result does not
   // depend on the thread count; each row sorted by index.
   const std::size_t n = x.size();
-  const Within near = within(x, radius);
+  const Within near(*this, x, radius);  // at the build positions (build) the radius may reach cutoff + skin
   NeighborList out;
   out.offsets.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 256)
