@@ -72,6 +72,10 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
           apply_contact_film(ps, search.within(ps.x, params_.film_radius()), params_.film_radius(),
                              params_.density, params_.gravity, 0.5 * params_.spacing).film;
     }
+    if (params_.surface_pressure_hydrostatic) {
+      prescribe_surface_pressure(ps, near, params_.w_density, params_.density, params_.gravity,
+                                 0.5 * params_.spacing);
+    }
   }
 
   // 3. PPE with the mixed source of eq. 8, warm-started from the last pressure.

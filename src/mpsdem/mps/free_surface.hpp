@@ -3,6 +3,7 @@
 // F_i = d/n0 sum_j (r_i - r_j)/|r_ij| W(r_ij) (MLParticle-SJTU style IMPS; see docs/theory.md).
 // Wall and dummy particles count as neighbours, so particles along solids are not flagged.
 // Wall particles without a fluid neighbour are dry and flagged too (they carry p = 0).
+#include <algorithm>
 #include <cmath>
 
 #include "mpsdem/mps/operators.hpp"
@@ -60,6 +61,29 @@ void detect_free_surface(const ParticleSet<D>& ps, const NeighborList& nl, const
       f -= rij / d * wij;
     }
     surface[i] = (c * f.norm() > f_limit) ? 1 : 0;
+  }
+}
+
+// numerics.surface_pressure = "hydrostatic": the pressure of the fluid's free-surface particles
+// (prescribed in the PPE) where the paper puts 0. The surface lies half a spacing out along the
+// outward normal, the direction away from the neighbours (the asymmetry vector above): p is the
+// hydrostatic extrapolation to it, without tension, p = max(0, -rho (l0/2) g.n).
+template <int D>
+void prescribe_surface_pressure(ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, double density,
+                                const Vec<D>& gravity, double half_spacing) {
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = ps.fluid_begin; i < n; ++i) {
+    if (!ps.surface[i]) continue;
+    Vec<D> out = Vec<D>::Zero();
+    for (std::uint32_t j : near.of(i)) {
+      const Vec<D> rji = ps.x[i] - ps.x[j];
+      const double d = rji.norm();
+      const double wij = w(d);
+      if (wij > 0.0) out += rji / d * wij;
+    }
+    const double len = out.norm();
+    ps.p[i] = len > 0.0 ? std::max(0.0, -density * half_spacing * gravity.dot(out) / len) : 0.0;
   }
 }
 

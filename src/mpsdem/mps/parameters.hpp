@@ -31,6 +31,10 @@ struct MpsParameters {
   double surface_check = 0.97;     // n/n0 below this: free surface if |F| > asymmetry * |F0|
   double surface_asymmetry = 0.9;
   bool clamp_negative_pressure = true;
+  // The free surface's p = 0 at the particle centres (the paper's), or at the surface half a
+  // spacing out along the surface normal n: p = max(0, -rho (l0/2) g.n) on surface particles
+  // (rho g l0/2 under a level surface, 0 on a vertical one); theory.md, "Free-surface pressure".
+  bool surface_pressure_hydrostatic = false;
   bool contact_film = true;        // prescribed wet-film pressure where two solids touch
   PressureOperator pressure_operator = PressureOperator::Consistent;
   double laplacian_weight = 1.0;   // beta: weight of eq. 6 in the consistent operator

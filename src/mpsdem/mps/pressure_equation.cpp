@@ -8,14 +8,18 @@ namespace mpsdem {
 
 namespace {
 
+// Rows: the unknowns, then the prescribed pressures (film particles; with a hydrostatic surface
+// pressure also the fluid's free-surface particles, which are p = 0 and outside otherwise).
 template <int D>
-void number_unknowns(const ParticleSet<D>& ps, PressureSystem<D>& sys) {
+void number_unknowns(const ParticleSet<D>& ps, bool prescribed_surface, PressureSystem<D>& sys) {
   const std::size_t n = ps.size();
   sys.row_of.assign(n, -1);
   sys.particle_of.clear();
-  for (int pass = 0; pass < 2; ++pass) {  // unknowns, then prescribed (film) pressures
+  for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (ps.kind[i] == Kind::Dummy || ps.surface[i] || ps.film[i] != pass) continue;
+      if (ps.kind[i] == Kind::Dummy) continue;
+      const bool prescribed = ps.film[i] || (prescribed_surface && ps.surface[i] && ps.kind[i] == Kind::Fluid);
+      if (pass == 0 ? (ps.surface[i] || ps.film[i]) : !prescribed) continue;
       sys.row_of[i] = static_cast<std::int32_t>(sys.particle_of.size());
       sys.particle_of.push_back(static_cast<std::uint32_t>(i));
     }
@@ -134,7 +138,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
                               const MpsParameters<D>& params, double dt,
                               const std::vector<double>& divergence, PressureSystem<D>& sys,
                               bool with_matrix) {
-  number_unknowns(ps, sys);
+  number_unknowns(ps, params.surface_pressure_hydrostatic, sys);
   const std::size_t rows = sys.unknowns;
   const std::size_t all_rows = sys.particle_of.size();
   const bool consistent = params.pressure_operator == PressureOperator::Consistent;

@@ -140,6 +140,7 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   m.laplacian_weight = t.number("laplacian_weight", 1.0);
   if (!(m.laplacian_weight >= 0.0)) t.fail("laplacian_weight", fmt::format("must be >= 0 (got {})", m.laplacian_weight));
   m.clamp_negative_pressure = t.boolean("clamp_negative_pressure", true);
+  m.surface_pressure_hydrostatic = t.choice("surface_pressure", {"zero", "hydrostatic"}, "zero") == "hydrostatic";
   m.contact_film = t.boolean("contact_film", true);
   m.pressure_solver = t.choice("pressure_solver", pressure_solver_names(), default_pressure_solver());
   m.solver_tolerance = t.positive("solver_tolerance", 1.0e-8);
