@@ -101,7 +101,7 @@ void assemble_right_hand_side(const ParticleSet<D>& ps, const NeighborList& near
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < nf; ++f) {
       for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
-        if (op.t_row[q] >= rows) g_prescribed[f] += ps.p[sys.particle_of[op.t_row[q]]] * op.t_coef(q);
+        if (op.t_row[q] >= rows) g_prescribed[f] += ps.p[sys.particle_of[op.t_row[q]]] * op.t_coef[q];
       }
     }
   }
@@ -155,7 +155,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   // Transpose of D: for each fluid particle, the rows (and coefficients) that see it.
   auto& t_off = sys.div.t_offsets;
   auto& t_row = sys.div.t_row;
-  auto& t_entry = sys.div.t_entry;
+  auto& t_coef = sys.div.t_coef;
   const std::size_t fb = ps.fluid_begin;
   const std::size_t nf = ps.size() - fb;
   if (consistent) {
@@ -165,13 +165,13 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
     for (std::uint32_t f : op.fluid) ++t_off[f - fb + 1];
     for (std::size_t f = 0; f < nf; ++f) t_off[f + 1] += t_off[f];
     t_row.resize(op.fluid.size());
-    t_entry.resize(op.fluid.size());
+    t_coef.resize(op.fluid.size());
     std::vector<std::size_t> fill(t_off.begin(), t_off.end() - 1);
     for (std::size_t r = 0; r < all_rows; ++r) {
       for (std::size_t k = op.offsets[r]; k < op.offsets[r + 1]; ++k) {
         const std::size_t pos = fill[op.fluid[k] - fb]++;
         t_row[pos] = static_cast<std::uint32_t>(r);
-        t_entry[pos] = static_cast<std::uint32_t>(k);
+        t_coef[pos] = op.coef[k];
       }
     }
   }
@@ -249,7 +249,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
           for (std::size_t e = op.offsets[r]; e < op.offsets[r + 1]; ++e) {
             const std::size_t f = op.fluid[e] - fb;
             for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) {
-              const double a = op.coef[e].dot(op.coef[t_entry[q]]);
+              const double a = op.coef[e].dot(t_coef[q]);
               if (t_row[q] < rows) {
                 add(t_row[q], a);
               } else {
@@ -393,7 +393,7 @@ void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd
     Vec<D> g = Vec<D>::Zero();
     for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
       const std::uint32_t r = op.t_row[q];
-      if (r < rows) g += x[sys.slot_of[sys.particle_of[r]]] * op.t_coef(q);
+      if (r < rows) g += x[sys.slot_of[sys.particle_of[r]]] * op.t_coef[q];
     }
     scratch[f] = g;
   }
@@ -433,7 +433,7 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
   for (std::size_t f = 0; f < n - fb; ++f) {
     Vec<D> g = Vec<D>::Zero();
     for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
-      g -= ps.p[sys.particle_of[op.t_row[q]]] * op.t_coef(q);
+      g -= ps.p[sys.particle_of[op.t_row[q]]] * op.t_coef[q];
     }
     grad[fb + f] = g;
   }

@@ -27,13 +27,10 @@ struct DivergenceOperator {
   std::vector<std::size_t> offsets;  // per row
   std::vector<std::uint32_t> fluid;  // fluid particle index (absolute)
   std::vector<Vec<D>> coef;          // [1/m]
-  // The transpose, per fluid particle (index - fluid_begin): the rows that see it and where their
-  // coefficient sits in `coef` (an index, not a copy: a copy would cost 12 more bytes per entry,
-  // about 160 B per particle in 2D).
+  // The transpose, per fluid particle (index - fluid_begin): rows that see it, same coefficients.
   std::vector<std::size_t> t_offsets;
   std::vector<std::uint32_t> t_row;
-  std::vector<std::uint32_t> t_entry;
-  const Vec<D>& t_coef(std::size_t q) const { return coef[t_entry[q]]; }
+  std::vector<Vec<D>> t_coef;
 };
 
 template <int D>
