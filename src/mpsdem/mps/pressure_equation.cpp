@@ -27,6 +27,64 @@ void number_unknowns(const ParticleSet<D>& ps, bool prescribed_surface, Pressure
   }
 }
 
+// (D^T v) at fluid particle f (index - fluid_begin): the sum over the rows r that see f and that
+// `take(r)` of value(r) coef(r, f). From row f itself where f is a row (coef(r, f) = -coef(f, r)
+// for a fluid row r), the rest from the kept-apart entries (DivergenceOperator::x_*).
+template <int D, class Take, class Value>
+Vec<D> column_sum(const PressureSystem<D>& sys, std::size_t f, Take&& take, Value&& value) {
+  const auto& op = sys.div;
+  Vec<D> g = Vec<D>::Zero();
+  const std::size_t i = sys.fluid_begin + f;
+  const std::int32_t rf = sys.row_of[i];
+  if (rf >= 0) {
+    const auto r = static_cast<std::size_t>(rf);
+    for (std::size_t q = op.offsets[r]; q < op.offsets[r + 1]; ++q) {
+      const std::uint32_t k = op.fluid[q];
+      if (k == i) {
+        if (take(r)) g += value(r) * op.coef[q];
+        continue;
+      }
+      const std::int32_t rk = sys.row_of[k];
+      if (rk >= 0 && take(static_cast<std::size_t>(rk))) g -= value(static_cast<std::size_t>(rk)) * op.coef[q];
+    }
+  }
+  for (std::size_t q = op.x_offsets[f]; q < op.x_offsets[f + 1]; ++q) {
+    if (take(op.x_row[q])) g += value(op.x_row[q]) * op.x_coef[q];
+  }
+  return g;
+}
+
+// The entries of D that column_sum cannot read from the fluid particle's own row.
+template <int D>
+void keep_apart_entries(const ParticleSet<D>& ps, PressureSystem<D>& sys) {
+  auto& op = sys.div;
+  const std::size_t fb = ps.fluid_begin;
+  const std::size_t nf = ps.size() - fb;
+  const std::size_t all_rows = sys.particle_of.size();
+  auto apart = [&](std::size_t r, std::uint32_t k) {
+    const std::uint32_t i = sys.particle_of[r];
+    return k != i && (!ps.is_fluid(i) || sys.row_of[k] < 0);
+  };
+  op.x_offsets.assign(nf + 1, 0);
+  for (std::size_t r = 0; r < all_rows; ++r) {
+    for (std::size_t q = op.offsets[r]; q < op.offsets[r + 1]; ++q) {
+      if (apart(r, op.fluid[q])) ++op.x_offsets[op.fluid[q] - fb + 1];
+    }
+  }
+  for (std::size_t f = 0; f < nf; ++f) op.x_offsets[f + 1] += op.x_offsets[f];
+  op.x_row.resize(op.x_offsets[nf]);
+  op.x_coef.resize(op.x_offsets[nf]);
+  std::vector<std::size_t> fill(op.x_offsets.begin(), op.x_offsets.end() - 1);
+  for (std::size_t r = 0; r < all_rows; ++r) {
+    for (std::size_t q = op.offsets[r]; q < op.offsets[r + 1]; ++q) {
+      if (!apart(r, op.fluid[q])) continue;
+      const std::size_t pos = fill[op.fluid[q] - fb]++;
+      op.x_row[pos] = static_cast<std::uint32_t>(r);
+      op.x_coef[pos] = op.coef[q];
+    }
+  }
+}
+
 // Rows of D: the coefficient of each fluid velocity in eq. 5 at the unknown particle.
 template <int D>
 void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& w,
@@ -100,9 +158,9 @@ void assemble_right_hand_side(const ParticleSet<D>& ps, const NeighborList& near
     g_prescribed.assign(nf, Vec<D>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < nf; ++f) {
-      for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
-        if (op.t_row[q] >= rows) g_prescribed[f] += ps.p[sys.particle_of[op.t_row[q]]] * op.t_coef[q];
-      }
+      g_prescribed[f] = column_sum(
+          sys, f, [&](std::size_t r) { return r >= rows; },
+          [&](std::size_t r) { return ps.p[sys.particle_of[r]]; });
     }
   }
   const std::size_t slots = sys.slot_particle.size();
@@ -152,14 +210,18 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   const Kernel& w_lap = consistent ? params.w_density : params.w_laplacian;
   const NeighborList& lap_list = consistent ? near : nl;
 
-  // Transpose of D: for each fluid particle, the rows (and coefficients) that see it.
-  auto& t_off = sys.div.t_offsets;
-  auto& t_row = sys.div.t_row;
-  auto& t_coef = sys.div.t_coef;
+  // The transpose of D, for the assembled matrix only: for each fluid particle, the rows (and
+  // coefficients) that see it.
+  std::vector<std::size_t> t_off;
+  std::vector<std::uint32_t> t_row;
+  std::vector<Vec<D>> t_coef;
   const std::size_t fb = ps.fluid_begin;
   const std::size_t nf = ps.size() - fb;
   if (consistent) {
     build_divergence_operator(ps, near, params.w_density, params.n0(), sys);
+    keep_apart_entries(ps, sys);
+  }
+  if (consistent && with_matrix) {
     const auto& op = sys.div;
     t_off.assign(nf + 1, 0);
     for (std::uint32_t f : op.fluid) ++t_off[f - fb + 1];
@@ -384,18 +446,15 @@ void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd
                              std::vector<Vec<D>>& scratch) {
   const std::size_t rows = sys.unknowns;
   const auto& op = sys.div;
-  const std::size_t nf = op.t_offsets.size() - 1;
+  const std::size_t nf = op.x_offsets.size() - 1;
   const std::size_t fb = sys.fluid_begin;
   // g = D^T x over the unknown rows: the (negative) pressure gradient at every fluid particle.
   scratch.resize(nf);
 #pragma omp parallel for schedule(static)
   for (std::size_t f = 0; f < nf; ++f) {
-    Vec<D> g = Vec<D>::Zero();
-    for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
-      const std::uint32_t r = op.t_row[q];
-      if (r < rows) g += x[sys.slot_of[sys.particle_of[r]]] * op.t_coef[q];
-    }
-    scratch[f] = g;
+    scratch[f] = column_sum(
+        sys, f, [&](std::size_t r) { return r < rows; },
+        [&](std::size_t r) { return x[sys.slot_of[sys.particle_of[r]]]; });
   }
   // The stabiliser is beta / (1 + beta) of the compact operator on the unknowns' rows.
   y.noalias() = sys.compact * x;
@@ -427,15 +486,11 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
     gradient(ps, near, params.w_density, params.n0(), Range{fb, n}, kAllKinds, ps.p, grad);
     return;
   }
-  // -D^T p, gathered per fluid particle through the transpose (deterministic order).
-  const auto& op = sys.div;
+  // -D^T p over every row, per fluid particle (deterministic order).
 #pragma omp parallel for schedule(static)
   for (std::size_t f = 0; f < n - fb; ++f) {
-    Vec<D> g = Vec<D>::Zero();
-    for (std::size_t q = op.t_offsets[f]; q < op.t_offsets[f + 1]; ++q) {
-      g -= ps.p[sys.particle_of[op.t_row[q]]] * op.t_coef[q];
-    }
-    grad[fb + f] = g;
+    grad[fb + f] = -column_sum(
+        sys, f, [](std::size_t) { return true; }, [&](std::size_t r) { return ps.p[sys.particle_of[r]]; });
   }
 }
 

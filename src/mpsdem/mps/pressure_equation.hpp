@@ -27,10 +27,13 @@ struct DivergenceOperator {
   std::vector<std::size_t> offsets;  // per row
   std::vector<std::uint32_t> fluid;  // fluid particle index (absolute)
   std::vector<Vec<D>> coef;          // [1/m]
-  // The transpose, per fluid particle (index - fluid_begin): rows that see it, same coefficients.
-  std::vector<std::size_t> t_offsets;
-  std::vector<std::uint32_t> t_row;
-  std::vector<Vec<D>> t_coef;
+  // D^T needs no transpose for most of its entries: the fluid-fluid coefficients are
+  // antisymmetric (coef(r, f) = -coef(f, r), exactly), so column f is read from row f. Kept
+  // apart, per fluid particle (index - fluid_begin), only what row f cannot give: the wall rows
+  // that see f, and all rows that see f when f is not a row itself (a free-surface particle).
+  std::vector<std::size_t> x_offsets;
+  std::vector<std::uint32_t> x_row;
+  std::vector<Vec<D>> x_coef;
 };
 
 template <int D>
