@@ -10,6 +10,20 @@
 
 namespace mpsdem {
 
+// sum_j (r_i - r_j)/|r_ij| W(r_ij): F_i without its d/n0, pointing away from the neighbours.
+template <int D>
+Vec<D> asymmetry(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& w, std::size_t i) {
+  Vec<D> f = Vec<D>::Zero();
+  for (std::uint32_t j : nl.of(i)) {
+    const Vec<D> rij = ps.x[j] - ps.x[i];
+    const double d = rij.norm();
+    const double wij = w(d);
+    if (wij == 0.0) continue;
+    f -= rij / d * wij;
+  }
+  return f;
+}
+
 struct SurfaceRule {
   double n0;
   double f0;             // |F| of a particle on a flat free surface of the full lattice
@@ -52,15 +66,7 @@ void detect_free_surface(const ParticleSet<D>& ps, const NeighborList& nl, const
       surface[i] = 0;
       continue;
     }
-    Vec<D> f = Vec<D>::Zero();
-    for (std::uint32_t j : nl.of(i)) {
-      const Vec<D> rij = ps.x[j] - ps.x[i];
-      const double d = rij.norm();
-      const double wij = w(d);
-      if (wij == 0.0) continue;
-      f -= rij / d * wij;
-    }
-    surface[i] = (c * f.norm() > f_limit) ? 1 : 0;
+    surface[i] = (c * asymmetry(ps, nl, w, i).norm() > f_limit) ? 1 : 0;
   }
 }
 
@@ -75,13 +81,7 @@ void prescribe_surface_pressure(ParticleSet<D>& ps, const NeighborList& near, co
 #pragma omp parallel for schedule(static)
   for (std::size_t i = ps.fluid_begin; i < n; ++i) {
     if (!ps.surface[i]) continue;
-    Vec<D> out = Vec<D>::Zero();
-    for (std::uint32_t j : near.of(i)) {
-      const Vec<D> rji = ps.x[i] - ps.x[j];
-      const double d = rji.norm();
-      const double wij = w(d);
-      if (wij > 0.0) out += rji / d * wij;
-    }
+    const Vec<D> out = asymmetry(ps, near, w, i);
     const double len = out.norm();
     ps.p[i] = len > 0.0 ? std::max(0.0, -density * half_spacing * gravity.dot(out) / len) : 0.0;
   }
