@@ -1,8 +1,11 @@
 #pragma once
 // Preconditioned conjugate gradient on an operator given as a product (A may be matrix-free).
-// Eigen's ConjugateGradient needs A as a matrix expression; ours takes two callables.
+// Eigen's ConjugateGradient needs A as a matrix expression; ours takes two callables, and its
+// vector operations are threaded (Eigen's are not).
 #include <Eigen/Core>
+#include <cmath>
 
+#include "mpsdem/core/parallel.hpp"
 #include "mpsdem/mps/pressure_solver.hpp"
 
 namespace mpsdem {
@@ -13,33 +16,41 @@ template <class Apply, class Precondition>
 SolveStats preconditioned_cg(Apply&& apply, Precondition&& precondition, const Eigen::VectorXd& b,
                              Eigen::VectorXd& x, double tolerance, int max_iterations) {
   SolveStats s;
-  const double bnorm = b.norm();
+  const std::ptrdiff_t n = b.size();
+  auto dot = [n](const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+    return ordered_sum(n, [&](std::ptrdiff_t i) { return u[i] * v[i]; });
+  };
+  const double bnorm = std::sqrt(dot(b, b));
   if (bnorm == 0.0) {
     x.setZero();
     s.converged = true;
     return s;
   }
-  const Eigen::Index n = b.size();
   Eigen::VectorXd r(n), z(n), d(n), q(n);
   apply(x, q);
-  r = b - q;
-  double rel = r.norm() / bnorm;
+  parallel_for(n, [&](std::ptrdiff_t i) { r[i] = b[i] - q[i]; });
+  double rel = std::sqrt(dot(r, r)) / bnorm;
   int its = 0;
   if (rel > tolerance) {
     precondition(r, z);
-    d = z;
-    double rz = r.dot(z);
+    parallel_for(n, [&](std::ptrdiff_t i) { d[i] = z[i]; });
+    double rz = dot(r, z);
     while (its < max_iterations) {
       apply(d, q);
-      const double alpha = rz / d.dot(q);
-      x += alpha * d;
-      r -= alpha * q;
+      const double alpha = rz / dot(d, q);
+      // x += alpha d, r -= alpha q and |r|^2 in one pass.
+      const double rr = ordered_sum(n, [&](std::ptrdiff_t i) {
+        x[i] += alpha * d[i];
+        r[i] -= alpha * q[i];
+        return r[i] * r[i];
+      });
       ++its;
-      rel = r.norm() / bnorm;
+      rel = std::sqrt(rr) / bnorm;
       if (rel <= tolerance) break;
       precondition(r, z);
-      const double rz_next = r.dot(z);
-      d = z + (rz_next / rz) * d;
+      const double rz_next = dot(r, z);
+      const double beta = rz_next / rz;
+      parallel_for(n, [&](std::ptrdiff_t i) { d[i] = z[i] + beta * d[i]; });
       rz = rz_next;
     }
   }

@@ -4,14 +4,17 @@
 #ifdef MPSDEM_HAVE_HYPRE
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_ls.h>
 #include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <memory>
 
 #include "mpsdem/core/error.hpp"
 #include "mpsdem/mps/conjugate_gradient.hpp"
+#include "mpsdem/mps/multigrid_cycle.hpp"
 
 namespace mpsdem {
 
@@ -95,7 +98,7 @@ HYPRE_Solver create_amg() {
   HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
   HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
   HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
-  HYPRE_BoomerAMGSetAggNumLevels(amg, 1);
+  HYPRE_BoomerAMGSetAggNumLevels(amg, 0);  // no aggressive coarsening: 12 CG iterations, not 21
   HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
   HYPRE_BoomerAMGSetRelaxType(amg, 18);    // l1-scaled Jacobi (cheapest per cycle here)
   HYPRE_BoomerAMGSetNumSweeps(amg, 1);
@@ -117,18 +120,21 @@ class AmgHierarchy {
   AmgHierarchy& operator=(const AmgHierarchy&) = delete;
   // Whether the next solve of size n must build a fresh hierarchy; clears the request.
   bool take_rebuild(HYPRE_Int n) {
-    const bool rebuild = !amg_ || refresh_ || n != last_n_;
+    const bool rebuild = !built_ || refresh_ || n != last_n_;
     refresh_ = false;
     return rebuild;
   }
   HYPRE_Solver fresh(HYPRE_Int n) {
     release();
     amg_ = create_amg();
+    built_ = true;
     last_n_ = n;
     return amg_;
   }
   HYPRE_Solver get() const { return amg_; }
   void request_refresh() { refresh_ = true; }
+  // Frees hypre's copy of the hierarchy once it has been copied out; it still counts as built.
+  void discard() { release(); }
 
  private:
   void release() {
@@ -136,6 +142,7 @@ class AmgHierarchy {
     amg_ = nullptr;
   }
   HYPRE_Solver amg_ = nullptr;
+  bool built_ = false;
   bool refresh_ = true;
   HYPRE_Int last_n_ = -1;
 };
@@ -215,9 +222,70 @@ class HypreAmgCg final : public AmgSolver {
   std::string name() const override { return "amg-cg-full"; }
 };
 
-// CG of our own on A (its product threaded, A possibly matrix-free), preconditioned by one
-// BoomerAMG V-cycle on the compact matrix P: the hierarchy's coarse levels come from the P of its
-// setup step, its finest level is the current P.
+// hypre's CSR block as our matrix (a copy).
+CsrMatrix copy_csr(hypre_CSRMatrix* m) {
+  const Eigen::Index rows = hypre_CSRMatrixNumRows(m);
+  const Eigen::Index cols = hypre_CSRMatrixNumCols(m);
+  const HYPRE_Int* offsets = hypre_CSRMatrixI(m);
+  return CsrMatrix(Eigen::Map<const CsrMatrix>(rows, cols, offsets[rows], offsets, hypre_CSRMatrixJ(m),
+                                               hypre_CSRMatrixData(m)));
+}
+
+// The hierarchy of a BoomerAMG setup (create_amg's settings) as our threaded cycle, which repeats
+// hypre's V-cycle for those settings: l1-Jacobi with weight 1 in natural order, one sweep down and
+// one up, R = P^T, the coarsest level solved exactly (tests/unit/test_multigrid_cycle.cpp compares
+// the two). Empty (use hypre's cycle) when the hierarchy is a single level or the settings differ.
+MultigridCycle copy_hierarchy(HYPRE_Solver solver) {
+  auto* data = reinterpret_cast<hypre_ParAMGData*>(solver);
+  const int count = hypre_ParAMGDataNumLevels(data);
+  hypre_ParCSRMatrix** a = hypre_ParAMGDataAArray(data);
+  hypre_ParCSRMatrix** p = hypre_ParAMGDataPArray(data);
+  hypre_Vector** l1 = hypre_ParAMGDataL1Norms(data);
+  const HYPRE_Int* relax = hypre_ParAMGDataGridRelaxType(data);
+  if (count < 2 || !l1 || hypre_ParAMGDataRelaxOrder(data) != 0 || relax[1] != 18 || relax[2] != 18 ||
+      hypre_ParAMGDataRestriction(data) != 0 || hypre_ParAMGDataCycleType(data) != 1) {
+    return {};
+  }
+  std::vector<MultigridCycle::Level> levels(count - 1);
+  for (int l = 0; l + 1 < count; ++l) {
+    if (!l1[l] || hypre_ParAMGDataRelaxWeight(data)[l] != 1.0 ||
+        hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(p[l])) != 0) {
+      return {};
+    }
+    MultigridCycle::Level& lv = levels[l];
+    if (l > 0) lv.a = copy_csr(hypre_ParCSRMatrixDiag(a[l]));
+    lv.interpolation = copy_csr(hypre_ParCSRMatrixDiag(p[l]));
+    lv.restriction = lv.interpolation.transpose();
+    const double* norms = hypre_VectorData(l1[l]);
+    lv.l1 = Eigen::Map<const Eigen::VectorXd>(norms, lv.interpolation.rows());
+  }
+  return MultigridCycle(std::move(levels), copy_csr(hypre_ParCSRMatrixDiag(a[count - 1])));
+}
+
+// hypre's view of the compact matrix and two work vectors, for a setup or hypre's own cycle.
+struct HypreOperands {
+  HypreOperands(const CsrMatrix& compact, const Eigen::VectorXd& b)
+      : n(static_cast<HYPRE_Int>(b.size())), matrix(make_matrix_view(compact)), r(make_vector(n, b.data())),
+        z(make_vector(n, b.data())) {}
+  ~HypreOperands() {
+    hypre_ParVectorDestroy(r);
+    hypre_ParVectorDestroy(z);
+    hypre_ParCSRMatrixDestroy(matrix);
+  }
+  HypreOperands(const HypreOperands&) = delete;
+  HypreOperands& operator=(const HypreOperands&) = delete;
+  double* r_data() { return hypre_VectorData(hypre_ParVectorLocalVector(r)); }
+  double* z_data() { return hypre_VectorData(hypre_ParVectorLocalVector(z)); }
+  HYPRE_Int n;
+  hypre_ParCSRMatrix* matrix;
+  hypre_ParVector* r;
+  hypre_ParVector* z;
+};
+
+// CG of our own on A (its product threaded, A possibly matrix-free), preconditioned by one V-cycle
+// on the compact matrix P: the hierarchy is BoomerAMG's, set up on the P of its setup step (its
+// coarse levels kept until the next setup), its finest level the current P; the cycle is our
+// threaded copy of hypre's (hypre's own when the copy is not possible).
 class CompactAmgCg final : public AmgSolver {
  public:
   using AmgSolver::AmgSolver;
@@ -227,40 +295,63 @@ class CompactAmgCg final : public AmgSolver {
     if (n == 0) return SolveStats{0, 0.0, true};
     SolveStats s;
     if (!op.compact || op.compact->rows() != op.size) throw Error("amg-cg: no compact operator of the system's size");
-    hypre_ParCSRMatrix* par_p = make_matrix_view(*op.compact);
-    hypre_ParVector* hr = make_vector(n, b.data());
-    hypre_ParVector* hz = make_vector(n, b.data());
-    double* hr_data = hypre_VectorData(hypre_ParVectorLocalVector(hr));
-    double* hz_data = hypre_VectorData(hypre_ParVectorLocalVector(hz));
-    auto vcycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-      std::copy(r.data(), r.data() + n, hr_data);
-      std::fill(hz_data, hz_data + n, 0.0);
-      HYPRE_BoomerAMGSolve(amg_.get(), par_p, hr, hz);
-      std::copy(hz_data, hz_data + n, z.data());
+    std::unique_ptr<HypreOperands> hypre;
+    auto hypre_cycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+      std::copy(r.data(), r.data() + n, hypre->r_data());
+      std::fill(hypre->z_data(), hypre->z_data() + n, 0.0);
+      HYPRE_BoomerAMGSolve(amg_.get(), hypre->matrix, hypre->r, hypre->z);
+      std::copy(hypre->z_data(), hypre->z_data() + n, z.data());
     };
+    auto our_cycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(*op.compact, r, z); };
     bool rebuild = amg_.take_rebuild(n);
     const Eigen::VectorXd guess = x;
     for (int attempt = 0; attempt < 2; ++attempt) {
-      if (rebuild) HYPRE_BoomerAMGSetup(amg_.fresh(n), par_p, hr, hz);
+      if (rebuild) {
+        hypre = std::make_unique<HypreOperands>(*op.compact, b);
+        HYPRE_BoomerAMGSetup(amg_.fresh(n), hypre->matrix, hypre->r, hypre->z);
+        cycle_ = copy_hierarchy(amg_.get());
+        if (!cycle_.empty()) amg_.discard();  // our copy is all the solves need
+      }
+      if (cycle_.empty() && !hypre) hypre = std::make_unique<HypreOperands>(*op.compact, b);
       x = guess;
-      const SolveStats one = preconditioned_cg(op.apply, vcycle, b, x, tolerance_, max_iterations_);
+      const SolveStats one = cycle_.empty() ? preconditioned_cg(op.apply, hypre_cycle, b, x, tolerance_, max_iterations_)
+                                            : preconditioned_cg(op.apply, our_cycle, b, x, tolerance_, max_iterations_);
       s.iterations += one.iterations;
       s.residual = one.residual;
       s.converged = one.converged;
       if (s.converged || rebuild) break;
       rebuild = true;
     }
-    hypre_ParVectorDestroy(hr);
-    hypre_ParVectorDestroy(hz);
-    hypre_ParCSRMatrixDestroy(par_p);
     return s;
   }
   bool needs_matrix() const override { return false; }
   bool uses_compact_operator() const override { return true; }
   std::string name() const override { return "amg-cg"; }
+
+ private:
+  MultigridCycle cycle_;
 };
 
 }  // namespace
+
+double boomeramg_cycle_difference(const CsrMatrix& p, const Eigen::VectorXd& r) {
+  ensure_mpi();
+  HypreOperands h(p, r);
+  HYPRE_Solver amg = create_amg();
+  HYPRE_BoomerAMGSetup(amg, h.matrix, h.r, h.z);
+  MultigridCycle ours = copy_hierarchy(amg);
+  double difference = -1.0;
+  if (!ours.empty()) {
+    std::fill(h.z_data(), h.z_data() + h.n, 0.0);
+    HYPRE_BoomerAMGSolve(amg, h.matrix, h.r, h.z);
+    const Eigen::Map<const Eigen::VectorXd> theirs(h.z_data(), h.n);
+    Eigen::VectorXd z;
+    ours.apply(p, r, z);
+    difference = (z - theirs).cwiseAbs().maxCoeff() / theirs.cwiseAbs().maxCoeff();
+  }
+  HYPRE_BoomerAMGDestroy(amg);
+  return difference;
+}
 
 std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations) {
   return std::make_unique<HypreAmgCg>(tolerance, max_iterations);

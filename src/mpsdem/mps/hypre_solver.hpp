@@ -15,4 +15,9 @@ std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iter
 // cycle through.
 std::unique_ptr<PressureSolver> make_compact_amg_cg(double tolerance, int max_iterations);
 
+// For the tests: one V-cycle z = M^-1 r by hypre and by our threaded copy of its hierarchy, for
+// the hierarchy "amg-cg" sets up on p (symmetric positive definite, each row's diagonal first);
+// returns max |z_ours - z_hypre| / max |z_hypre|, or -1 when the hierarchy was not copied.
+double boomeramg_cycle_difference(const CsrMatrix& p, const Eigen::VectorXd& r);
+
 }  // namespace mpsdem

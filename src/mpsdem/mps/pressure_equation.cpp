@@ -456,10 +456,13 @@ void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd
         sys, f, [&](std::size_t r) { return r < rows; },
         [&](std::size_t r) { return x[sys.slot_of[sys.particle_of[r]]]; });
   }
-  // The stabiliser is beta / (1 + beta) of the compact operator on the unknowns' rows.
-  y.noalias() = sys.compact * x;
-  y *= sys.stabiliser_share;
+  // The stabiliser is beta / (1 + beta) of the compact operator on the unknowns' rows (its
+  // product in the same pass).
   const std::size_t slots = sys.slot_particle.size();
+  y.resize(static_cast<Eigen::Index>(slots));
+  const int* c_outer = sys.compact.outerIndexPtr();
+  const int* c_inner = sys.compact.innerIndexPtr();
+  const double* c_value = sys.compact.valuePtr();
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < slots; ++k) {
     const std::int32_t r = sys.row_of[sys.slot_particle[k]];
@@ -468,11 +471,13 @@ void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd
       y[e] = sys.identity_diagonal * x[e];
       continue;
     }
+    double stabiliser = 0.0;
+    for (int q = c_outer[k]; q < c_outer[k + 1]; ++q) stabiliser += c_value[q] * x[c_inner[q]];
     double dd = 0.0;
     for (std::size_t q = op.offsets[static_cast<std::size_t>(r)]; q < op.offsets[static_cast<std::size_t>(r) + 1]; ++q) {
       dd += op.coef[q].dot(scratch[op.fluid[q] - fb]);
     }
-    y[e] += dd;
+    y[e] = sys.stabiliser_share * stabiliser + dd;
   }
 }
 

@@ -1,0 +1,103 @@
+#include "mpsdem/mps/multigrid_cycle.hpp"
+
+#include <utility>
+
+#include "mpsdem/core/error.hpp"
+#include "mpsdem/core/parallel.hpp"
+
+namespace mpsdem {
+
+void parallel_product(const CsrMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const Eigen::Index n = a.rows();
+  y.resize(n);
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const double* value = a.valuePtr();
+#pragma omp parallel for schedule(static) if (n > kParallelEntries)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
+    y[i] = s;
+  }
+}
+
+void parallel_residual(const CsrMatrix& a, const Eigen::VectorXd& f, const Eigen::VectorXd& x,
+                       Eigen::VectorXd& y) {
+  const Eigen::Index n = a.rows();
+  y.resize(n);
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const double* value = a.valuePtr();
+#pragma omp parallel for schedule(static) if (n > kParallelEntries)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = f[i];
+    for (int k = outer[i]; k < outer[i + 1]; ++k) s -= value[k] * x[inner[k]];
+    y[i] = s;
+  }
+}
+
+MultigridCycle::MultigridCycle(std::vector<Level> levels, const CsrMatrix& coarsest)
+    : levels_(std::move(levels)) {
+  if (levels_.empty()) throw Error("multigrid cycle: no levels");
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    const Level& lv = levels_[l];
+    const Eigen::Index n = lv.interpolation.rows();
+    const Eigen::Index nc = lv.interpolation.cols();
+    const Eigen::Index next = l + 1 < levels_.size() ? levels_[l + 1].interpolation.rows() : coarsest.rows();
+    if (lv.l1.size() != n || lv.restriction.rows() != nc || lv.restriction.cols() != n || nc != next ||
+        (l > 0 && (lv.a.rows() != n || lv.a.cols() != n))) {
+      throw Error("multigrid cycle: the sizes of level " + std::to_string(l) + " do not match");
+    }
+  }
+  coarsest_.compute(Eigen::MatrixXd(coarsest));
+  if (coarsest_.info() != Eigen::Success) {
+    throw Error("multigrid cycle: the coarsest operator is not positive definite");
+  }
+  const std::size_t count = levels_.size() + 1;
+  f_.resize(count);
+  u_.resize(count);
+  res_.resize(count);
+}
+
+void MultigridCycle::apply(const CsrMatrix& finest, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  const std::size_t coarse = levels_.size();
+  if (finest.rows() != size() || r.size() != size()) throw Error("multigrid cycle: size mismatch");
+  // Down: one Jacobi sweep from zero, then the residual restricted.
+  for (std::size_t l = 0; l < coarse; ++l) {
+    const Level& lv = levels_[l];
+    const CsrMatrix& a = l == 0 ? finest : lv.a;
+    const Eigen::VectorXd& f = l == 0 ? r : f_[l];
+    Eigen::VectorXd& u = u_[l];
+    const Eigen::Index n = a.rows();
+    u.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelEntries)
+    for (Eigen::Index i = 0; i < n; ++i) u[i] = f[i] / lv.l1[i];
+    parallel_residual(a, f, u, res_[l]);
+    parallel_product(lv.restriction, res_[l], f_[l + 1]);
+  }
+  u_[coarse] = coarsest_.solve(f_[coarse]);
+  // Up: the coarse correction interpolated, then one Jacobi sweep.
+  for (std::size_t l = coarse; l-- > 0;) {
+    const Level& lv = levels_[l];
+    const CsrMatrix& a = l == 0 ? finest : lv.a;
+    const Eigen::VectorXd& f = l == 0 ? r : f_[l];
+    Eigen::VectorXd& u = u_[l];
+    const Eigen::VectorXd& e = u_[l + 1];
+    const Eigen::Index n = a.rows();
+    const int* outer = lv.interpolation.outerIndexPtr();
+    const int* inner = lv.interpolation.innerIndexPtr();
+    const double* value = lv.interpolation.valuePtr();
+#pragma omp parallel for schedule(static) if (n > kParallelEntries)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double s = u[i];
+      for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * e[inner[k]];
+      u[i] = s;
+    }
+    parallel_residual(a, f, u, res_[l]);
+#pragma omp parallel for schedule(static) if (n > kParallelEntries)
+    for (Eigen::Index i = 0; i < n; ++i) u[i] += res_[l][i] / lv.l1[i];
+  }
+  z = u_[0];
+}
+
+}  // namespace mpsdem
