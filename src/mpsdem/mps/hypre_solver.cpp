@@ -97,7 +97,7 @@ HYPRE_Solver create_amg() {
   HYPRE_BoomerAMGCreate(&amg);
   HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
   HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
-  HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
+  HYPRE_BoomerAMGSetPMaxElmts(amg, 3);     // 11.3 CG iterations per step on the 20k dam break (4: 12.2), a smaller hierarchy
   HYPRE_BoomerAMGSetAggNumLevels(amg, 0);  // no aggressive coarsening: 12 CG iterations, not 21
   HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
   HYPRE_BoomerAMGSetRelaxType(amg, 18);    // l1-scaled Jacobi (cheapest per cycle here)
@@ -235,7 +235,9 @@ CsrMatrix copy_csr(hypre_CSRMatrix* m) {
 // hypre's V-cycle for those settings: l1-Jacobi with weight 1 in natural order, one sweep down and
 // one up, R = P^T, the coarsest level solved exactly (tests/unit/test_multigrid_cycle.cpp compares
 // the two). Empty (use hypre's cycle) when the hierarchy is a single level or the settings differ.
-MultigridCycle copy_hierarchy(HYPRE_Solver solver) {
+// release: free hypre's copy of each level once it is copied (the peak memory then holds hypre's
+// hierarchy and one level, not two hierarchies); hypre's cycle is not usable afterwards.
+MultigridCycle copy_hierarchy(HYPRE_Solver solver, bool release) {
   auto* data = reinterpret_cast<hypre_ParAMGData*>(solver);
   const int count = hypre_ParAMGDataNumLevels(data);
   hypre_ParCSRMatrix** a = hypre_ParAMGDataAArray(data);
@@ -246,18 +248,28 @@ MultigridCycle copy_hierarchy(HYPRE_Solver solver) {
       hypre_ParAMGDataRestriction(data) != 0 || hypre_ParAMGDataCycleType(data) != 1) {
     return {};
   }
-  std::vector<MultigridCycle::Level> levels(count - 1);
   for (int l = 0; l + 1 < count; ++l) {
     if (!l1[l] || hypre_ParAMGDataRelaxWeight(data)[l] != 1.0 ||
         hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(p[l])) != 0) {
       return {};
     }
+  }
+  std::vector<MultigridCycle::Level> levels(count - 1);
+  for (int l = 0; l + 1 < count; ++l) {
     MultigridCycle::Level& lv = levels[l];
     if (l > 0) lv.a = copy_csr(hypre_ParCSRMatrixDiag(a[l]));
     lv.interpolation = copy_csr(hypre_ParCSRMatrixDiag(p[l]));
-    lv.restriction = lv.interpolation.transpose();
-    const double* norms = hypre_VectorData(l1[l]);
-    lv.l1 = Eigen::Map<const Eigen::VectorXd>(norms, lv.interpolation.rows());
+    lv.l1 = Eigen::Map<const Eigen::VectorXd>(hypre_VectorData(l1[l]), lv.interpolation.rows());
+    if (release) {  // hypre's destructor skips the null entries
+      if (l > 0) {
+        hypre_ParCSRMatrixDestroy(a[l]);
+        a[l] = nullptr;
+      }
+      hypre_ParCSRMatrixDestroy(p[l]);
+      p[l] = nullptr;
+      hypre_SeqVectorDestroy(l1[l]);
+      l1[l] = nullptr;
+    }
   }
   return MultigridCycle(std::move(levels), copy_csr(hypre_ParCSRMatrixDiag(a[count - 1])));
 }
@@ -307,9 +319,10 @@ class CompactAmgCg final : public AmgSolver {
     const Eigen::VectorXd guess = x;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (rebuild) {
+        cycle_ = MultigridCycle();  // the last hierarchy's memory free for the new one
         hypre = std::make_unique<HypreOperands>(*op.compact, b);
         HYPRE_BoomerAMGSetup(amg_.fresh(n), hypre->matrix, hypre->r, hypre->z);
-        cycle_ = copy_hierarchy(amg_.get());
+        cycle_ = copy_hierarchy(amg_.get(), true);
         if (!cycle_.empty()) amg_.discard();  // our copy is all the solves need
       }
       if (cycle_.empty() && !hypre) hypre = std::make_unique<HypreOperands>(*op.compact, b);
@@ -339,7 +352,7 @@ double boomeramg_cycle_difference(const CsrMatrix& p, const Eigen::VectorXd& r) 
   HypreOperands h(p, r);
   HYPRE_Solver amg = create_amg();
   HYPRE_BoomerAMGSetup(amg, h.matrix, h.r, h.z);
-  MultigridCycle ours = copy_hierarchy(amg);
+  MultigridCycle ours = copy_hierarchy(amg, false);
   double difference = -1.0;
   if (!ours.empty()) {
     std::fill(h.z_data(), h.z_data() + h.n, 0.0);

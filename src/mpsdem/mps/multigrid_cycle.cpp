@@ -1,5 +1,8 @@
 #include "mpsdem/mps/multigrid_cycle.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <utility>
 
 #include "mpsdem/core/error.hpp"
@@ -36,6 +39,36 @@ void parallel_residual(const CsrMatrix& a, const Eigen::VectorXd& f, const Eigen
   }
 }
 
+void parallel_transpose_product(const CsrMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                                std::vector<double>& partial) {
+  const std::ptrdiff_t rows = a.rows();
+  const std::ptrdiff_t cols = a.cols();
+  const int threads = rows > kParallelEntries ? omp_get_max_threads() : 1;
+  const std::size_t need = static_cast<std::size_t>(threads) * static_cast<std::size_t>(cols);
+  if (partial.size() < need) partial.resize(need);
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const double* value = a.valuePtr();
+  int used = threads;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const int count = omp_get_num_threads();
+    if (t == 0) used = count;
+    double* mine = partial.data() + static_cast<std::ptrdiff_t>(t) * cols;
+    std::fill(mine, mine + cols, 0.0);
+    for (std::ptrdiff_t i = rows * t / count; i < rows * (t + 1) / count; ++i) {
+      for (int k = outer[i]; k < outer[i + 1]; ++k) mine[inner[k]] += value[k] * x[i];
+    }
+  }
+  y.resize(cols);
+  parallel_for(cols, [&](std::ptrdiff_t j) {
+    double s = 0.0;
+    for (int t = 0; t < used; ++t) s += partial[static_cast<std::size_t>(t * cols + j)];
+    y[j] = s;
+  });
+}
+
 MultigridCycle::MultigridCycle(std::vector<Level> levels, const CsrMatrix& coarsest)
     : levels_(std::move(levels)) {
   if (levels_.empty()) throw Error("multigrid cycle: no levels");
@@ -44,7 +77,7 @@ MultigridCycle::MultigridCycle(std::vector<Level> levels, const CsrMatrix& coars
     const Eigen::Index n = lv.interpolation.rows();
     const Eigen::Index nc = lv.interpolation.cols();
     const Eigen::Index next = l + 1 < levels_.size() ? levels_[l + 1].interpolation.rows() : coarsest.rows();
-    if (lv.l1.size() != n || lv.restriction.rows() != nc || lv.restriction.cols() != n || nc != next ||
+    if (lv.l1.size() != n || nc != next ||
         (l > 0 && (lv.a.rows() != n || lv.a.cols() != n))) {
       throw Error("multigrid cycle: the sizes of level " + std::to_string(l) + " do not match");
     }
@@ -73,7 +106,7 @@ void MultigridCycle::apply(const CsrMatrix& finest, const Eigen::VectorXd& r, Ei
 #pragma omp parallel for schedule(static) if (n > kParallelEntries)
     for (Eigen::Index i = 0; i < n; ++i) u[i] = f[i] / lv.l1[i];
     parallel_residual(a, f, u, res_[l]);
-    parallel_product(lv.restriction, res_[l], f_[l + 1]);
+    parallel_transpose_product(lv.interpolation, res_[l], f_[l + 1], partial_);
   }
   u_[coarse] = coarsest_.solve(f_[coarse]);
   // Up: the coarse correction interpolated, then one Jacobi sweep.

@@ -16,9 +16,8 @@ class MultigridCycle {
   // Level l < coarsest: its operator (none for l = 0: the finest is passed to apply, so that it
   // can change between setups), the interpolation from level l + 1, and the smoother's scaling.
   struct Level {
-    CsrMatrix a;             // level >= 1
-    CsrMatrix interpolation;  // n_l x n_{l+1}
-    CsrMatrix restriction;    // its transpose
+    CsrMatrix a;              // level >= 1
+    CsrMatrix interpolation;  // P: n_l x n_{l+1}; the restriction is P^T (not stored)
     Eigen::VectorXd l1;       // l1-Jacobi: u += (f - A u) / l1, one sweep down and one up
   };
 
@@ -41,6 +40,7 @@ class MultigridCycle {
   Eigen::LLT<Eigen::MatrixXd> coarsest_;
   // Per level: right-hand side, solution, residual (work space, kept to avoid allocation).
   std::vector<Eigen::VectorXd> f_, u_, res_;
+  std::vector<double> partial_;  // per-thread sums of the restriction
 };
 
 // Threaded sparse kernels of the cycle (also used by its tests).
@@ -49,5 +49,9 @@ void parallel_product(const CsrMatrix& a, const Eigen::VectorXd& x, Eigen::Vecto
 // y = f - A x
 void parallel_residual(const CsrMatrix& a, const Eigen::VectorXd& f, const Eigen::VectorXd& x,
                        Eigen::VectorXd& y);
+// y = A^T x without A^T: each thread sums its static share of A's rows into its own part of
+// partial (resized to threads x columns), the parts then added in thread order (reproducible).
+void parallel_transpose_product(const CsrMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                                std::vector<double>& partial);
 
 }  // namespace mpsdem
