@@ -112,11 +112,13 @@ class NeighborSearch {
       lo_c[d] = std::max(0, c[d] - 2);
       hi_c[d] = std::min(dims_[d] - 1, c[d] + 2);
     }
+    // The cells of one row along x are consecutive in the cell order: one run of particles each.
     IVec<D> k = lo_c;
+    const std::size_t row_cells = static_cast<std::size_t>(hi_c[0] - lo_c[0]) + 1;
     while (true) {
-      const std::size_t cell = linear(k);
-      for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) f(sorted_[s]);
-      int d = 0;
+      const std::size_t first = linear(k);
+      for (std::uint32_t s = cell_start_[first]; s < cell_start_[first + row_cells]; ++s) f(sorted_[s]);
+      int d = 1;
       while (d < D && ++k[d] > hi_c[d]) {
         k[d] = lo_c[d];
         ++d;
