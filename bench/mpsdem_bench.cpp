@@ -1,5 +1,7 @@
 // End-to-end benchmark: fixed scenarios, run in-process, one table row each (docs/performance.md).
-//   mpsdem_bench [--list] [scenario ...] [--steps N] [--set key=value ...]
+//   mpsdem_bench [--list] [scenario ...] [--steps N | --time T] [--set key=value ...]
+// --time T: as many steps as reach T seconds of simulated time (a whole run, e.g. the Heinrich
+// slide's 1.5 s, with a CFL step whose count is not known beforehand).
 #include <fmt/format.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -53,7 +55,7 @@ toml::table scenario_case(const Scenario& sc, const std::vector<std::string>& ex
 }
 
 template <int D>
-void run(const std::string& name, const toml::table& root, int steps) {
+void run(const std::string& name, const toml::table& root, int steps, double until) {
   Simulation<D> sim(build_scene(read_case<D>(root)));
   const std::size_t particles = sim.particles().size();
   const std::size_t fluid = sim.particles().fluid_count();
@@ -61,10 +63,12 @@ void run(const std::string& name, const toml::table& root, int steps) {
   long long iterations = 0;
   double simulated = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) {
+  if (until > 0.0) steps = 0;
+  for (int k = 0; until > 0.0 ? simulated < until * (1.0 - 1e-12) : k < steps; ++k) {
     const double dt = sim.next_dt();
     iterations += sim.advance(dt).fluid.solve.iterations;
     simulated += dt;
+    if (until > 0.0) ++steps;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& tm = sim.timer();
@@ -82,6 +86,7 @@ void run(const std::string& name, const toml::table& root, int steps) {
 int main(int argc, char** argv) {
   std::vector<std::string> names, sets;
   int steps = 0;
+  double until = 0.0;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--list")) {
       for (const auto& [n, s] : scenarios()) fmt::print("{}\n", n);
@@ -89,6 +94,10 @@ int main(int argc, char** argv) {
     }
     if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) {
       steps = std::atoi(argv[++a]);
+      continue;
+    }
+    if (!std::strcmp(argv[a], "--time") && a + 1 < argc) {
+      until = std::atof(argv[++a]);
       continue;
     }
     if (!std::strcmp(argv[a], "--set") && a + 1 < argc) {
@@ -112,7 +121,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     const toml::table root = scenario_case(it->second, sets);
-    (case_dimension(root) == 3 ? run<3> : run<2>)(n, root, steps > 0 ? steps : it->second.steps);
+    (case_dimension(root) == 3 ? run<3> : run<2>)(n, root, steps > 0 ? steps : it->second.steps, until);
   }
   return 0;
 }
