@@ -740,10 +740,12 @@ def main():
             runs[f"sub_0.02_dt{dt}"] = Run(f"sub_0.02_dt{dt}", "heinrich_submarine/case.toml",
                                            ["numerics.spacing=0.02", f"time.dt={dt}", "time.end=1.0"], run_root)
         runs["qiu"] = Run("qiu", "floating_block/qiu2017.toml", [], run_root)
-        runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=1.7"], run_root)
+        # Ended where the coarse run ends (1.8 s after the release): the wedge lands at ~1.3 s and
+        # then slides on along the floor for a few tenths of a second before it is at rest.
+        runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=2.0"], run_root)
         runs["aer_0.01"] = Run("aer_0.01", "heinrich_subaerial/case.toml", ["time.end=1.7"], run_root)
         runs["sub_0.01_cfl"] = Run("sub_0.01_cfl", "heinrich_submarine/case.toml",
-                                   ["time.end=1.8", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
+                                   ["time.end=2.0", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
     convergence = {}
     if args.convergence:
         for h in CONVERGENCE_SLIDE:

@@ -98,7 +98,7 @@ HYPRE_Solver create_amg() {
   HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
   HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
   HYPRE_BoomerAMGSetPMaxElmts(amg, 3);     // 11.3 CG iterations per step on the 20k dam break (4: 12.2), a smaller hierarchy
-  HYPRE_BoomerAMGSetAggNumLevels(amg, 0);  // no aggressive coarsening: 12 CG iterations, not 21
+  HYPRE_BoomerAMGSetAggNumLevels(amg, 0);  // no aggressive coarsening: 11-12 CG iterations, not 21 (a bigger hierarchy)
   HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
   HYPRE_BoomerAMGSetRelaxType(amg, 18);    // l1-scaled Jacobi (cheapest per cycle here)
   HYPRE_BoomerAMGSetNumSweeps(amg, 1);
