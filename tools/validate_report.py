@@ -5,7 +5,7 @@ validation/report/README.md with figures (scripts/validate is the entry point).
     /usr/bin/python3 tools/validate_report.py [--quick] [--jobs 2] [--mpsdem build/mpsdem]
 
 --quick: the spacings of the test suite (about 15 minutes on 2 cores). Without it, also the
-paper-resolution Heinrich runs, the Qiu block and the time-step study (about 1.5 hours on 2 cores).
+paper-resolution Heinrich runs, the Qiu block and the time-step study (about 75 minutes on 2 cores).
 --convergence: only the spacing convergence study, into validation/report/convergence (its finest
 spacing takes many hours). Every case runs on one thread, --jobs at a time; each section lists the
 exact command that reproduces it.
@@ -759,7 +759,7 @@ def main():
     if args.convergence:
         runs = {}
     runs.update({key: r for key, (_, r) in convergence.items()})
-    full = "" if args.quick or args.convergence else " (about 1.5 hours on 2 cores)"
+    full = "" if args.quick or args.convergence else " (about 75 minutes on 2 cores)"
     print(f"validate: {len(runs)} runs, {args.jobs} at a time{full}",
           flush=True)
     t0 = time.time()

@@ -10,33 +10,32 @@
 
 namespace mpsdem {
 
-void parallel_product(const CsrMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
-  const Eigen::Index n = a.rows();
-  y.resize(n);
+namespace {
+
+// store(i, (A x)_i) for every row i, rows shared among the threads.
+template <class Store>
+void for_each_row_product(const CsrMatrix& a, const Eigen::VectorXd& x, Store&& store) {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
-#pragma omp parallel for schedule(static) if (n > kParallelEntries)
-  for (Eigen::Index i = 0; i < n; ++i) {
+  parallel_for(a.rows(), [&](std::ptrdiff_t i) {
     double s = 0.0;
     for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
-    y[i] = s;
-  }
+    store(i, s);
+  });
+}
+
+}  // namespace
+
+void parallel_product(const CsrMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  y.resize(a.rows());
+  for_each_row_product(a, x, [&](std::ptrdiff_t i, double s) { y[i] = s; });
 }
 
 void parallel_residual(const CsrMatrix& a, const Eigen::VectorXd& f, const Eigen::VectorXd& x,
                        Eigen::VectorXd& y) {
-  const Eigen::Index n = a.rows();
-  y.resize(n);
-  const int* outer = a.outerIndexPtr();
-  const int* inner = a.innerIndexPtr();
-  const double* value = a.valuePtr();
-#pragma omp parallel for schedule(static) if (n > kParallelEntries)
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double s = f[i];
-    for (int k = outer[i]; k < outer[i + 1]; ++k) s -= value[k] * x[inner[k]];
-    y[i] = s;
-  }
+  y.resize(a.rows());
+  for_each_row_product(a, x, [&](std::ptrdiff_t i, double s) { y[i] = f[i] - s; });
 }
 
 void parallel_transpose_product(const CsrMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y,
@@ -101,10 +100,8 @@ void MultigridCycle::apply(const CsrMatrix& finest, const Eigen::VectorXd& r, Ei
     const CsrMatrix& a = l == 0 ? finest : lv.a;
     const Eigen::VectorXd& f = l == 0 ? r : f_[l];
     Eigen::VectorXd& u = u_[l];
-    const Eigen::Index n = a.rows();
-    u.resize(n);
-#pragma omp parallel for schedule(static) if (n > kParallelEntries)
-    for (Eigen::Index i = 0; i < n; ++i) u[i] = f[i] / lv.l1[i];
+    u.resize(a.rows());
+    parallel_for(a.rows(), [&](std::ptrdiff_t i) { u[i] = f[i] / lv.l1[i]; });
     parallel_residual(a, f, u, res_[l]);
     parallel_transpose_product(lv.interpolation, res_[l], f_[l + 1], partial_);
   }
@@ -115,20 +112,9 @@ void MultigridCycle::apply(const CsrMatrix& finest, const Eigen::VectorXd& r, Ei
     const CsrMatrix& a = l == 0 ? finest : lv.a;
     const Eigen::VectorXd& f = l == 0 ? r : f_[l];
     Eigen::VectorXd& u = u_[l];
-    const Eigen::VectorXd& e = u_[l + 1];
-    const Eigen::Index n = a.rows();
-    const int* outer = lv.interpolation.outerIndexPtr();
-    const int* inner = lv.interpolation.innerIndexPtr();
-    const double* value = lv.interpolation.valuePtr();
-#pragma omp parallel for schedule(static) if (n > kParallelEntries)
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double s = u[i];
-      for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * e[inner[k]];
-      u[i] = s;
-    }
+    for_each_row_product(lv.interpolation, u_[l + 1], [&](std::ptrdiff_t i, double s) { u[i] += s; });
     parallel_residual(a, f, u, res_[l]);
-#pragma omp parallel for schedule(static) if (n > kParallelEntries)
-    for (Eigen::Index i = 0; i < n; ++i) u[i] += res_[l][i] / lv.l1[i];
+    parallel_for(a.rows(), [&](std::ptrdiff_t i) { u[i] += res_[l][i] / lv.l1[i]; });
   }
   z = u_[0];
 }

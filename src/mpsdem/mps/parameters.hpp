@@ -41,7 +41,7 @@ struct MpsParameters {
   std::string pressure_solver = "cg-jacobi";
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
   int solver_max_iterations = 2000;
-  int amg_reuse = 20;              // amg-cg: rebuild the AMG hierarchy every amg_reuse steps
+  int amg_reuse = 10;              // amg-cg: rebuild the AMG hierarchy every amg_reuse steps
 
   // The weight of the density term of eq. 8 at a step dt.
   double gamma_at(double dt) const {

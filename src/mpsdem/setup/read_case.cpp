@@ -147,7 +147,7 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   if (m.solver_tolerance >= 1.0) t.fail("solver_tolerance", "must be < 1 (a relative residual)");
   m.solver_max_iterations = static_cast<int>(t.integer("solver_max_iterations", 2000));
   if (m.solver_max_iterations < 1) t.fail("solver_max_iterations", "must be >= 1");
-  m.amg_reuse = static_cast<int>(t.integer("amg_reuse", 20));
+  m.amg_reuse = static_cast<int>(t.integer("amg_reuse", 10));
   if (m.amg_reuse < 1 || m.amg_reuse > 1000) t.fail("amg_reuse", fmt::format("must be in [1, 1000] (got {})", m.amg_reuse));
   c.fluid_clearance = t.number("fluid_clearance", 0.5);
   if (!(c.fluid_clearance >= 0.0 && c.fluid_clearance < 1.5)) {
