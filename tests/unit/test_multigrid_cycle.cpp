@@ -66,7 +66,7 @@ TEST(MultigridCycle, RepeatsHypresVCycleOnItsHierarchy) {
   EXPECT_LT(difference, 1e-12);
 }
 
-TEST(MultigridCycle, IsSymmetricAndConvergesAsAPreconditioner) {
+TEST(MultigridCycle, ConvergesAsACgPreconditioner) {
   // The "amg-cg" solver on the Poisson matrix as both A and the compact operator: one V-cycle per
   // CG iteration must reduce the residual by 1e-10 in few iterations.
   const CsrMatrix a = poisson(80);
