@@ -44,14 +44,20 @@ void compare_within_with_brute_force(std::size_t count, double cutoff, double li
     p += 0.45 * skin * step.normalized();  // under skin/2: the cells stay valid
   }
   ASSERT_FALSE(s.update(x));
-  const NeighborList ref = brute_force_neighbors(x, cutoff);
-  const auto within = s.within(x, cutoff);
-  for (std::size_t i = 0; i < count; ++i) {
-    std::vector<std::uint32_t> got;
-    within.visit(i, [&](std::uint32_t j) { got.push_back(j); });
-    std::sort(got.begin(), got.end());
-    const auto want = ref.of(i);
-    ASSERT_EQ(got, std::vector<std::uint32_t>(want.begin(), want.end())) << "particle " << i;
+  // The cutoff, and radii under it (whose visits skip the cells out of reach), the list's included.
+  for (const double radius : {cutoff, 0.7 * cutoff, list_cutoff, 0.3 * cutoff}) {
+    const NeighborList ref = brute_force_neighbors(x, radius);
+    const auto within = s.within(x, radius);
+    for (std::size_t i = 0; i < count; ++i) {
+      std::vector<std::uint32_t> got;
+      within.visit(i, [&](std::uint32_t j) { got.push_back(j); });
+      std::sort(got.begin(), got.end());
+      const auto want = ref.of(i);
+      ASSERT_EQ(got, std::vector<std::uint32_t>(want.begin(), want.end())) << "particle " << i << ", radius " << radius;
+    }
+    const NeighborList listed = s.list_within(x, radius);
+    ASSERT_EQ(listed.offsets, ref.offsets) << "radius " << radius;
+    ASSERT_EQ(listed.index, ref.index) << "radius " << radius;
   }
 }
 

@@ -3,6 +3,7 @@
 // pairs it stores: every pair closer than list_cutoff + skin, valid until some particle has moved
 // skin/2; longer-range pairs are visited through the cells.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -53,12 +54,14 @@ class NeighborSearch {
   // through the cells of the last build in cell order.
   class Within {
    public:
-    Within(const NeighborSearch& s, const std::vector<Vec<D>>& x, double radius)
-        : s_(s), x_(x), r2_(radius * radius) {}
+    // margin: how far the particles may have moved since the last build, together (skin; 0 at
+    // the build positions).
+    Within(const NeighborSearch& s, const std::vector<Vec<D>>& x, double radius, double margin)
+        : s_(s), x_(x), r2_(radius * radius), reach_(radius + margin) {}
     template <class F>
     void visit(std::size_t i, F&& f) const {
       const Vec<D>& xi = x_[i];
-      s_.visit_cells(i, [&](std::uint32_t j) {
+      s_.visit_cells(i, reach_, [&](std::uint32_t j) {
         if (j != i && (x_[j] - xi).squaredNorm() < r2_) f(j);
       });
     }
@@ -67,12 +70,13 @@ class NeighborSearch {
     const NeighborSearch& s_;
     const std::vector<Vec<D>>& x_;
     double r2_;
+    double reach_;
   };
   Within within(const std::vector<Vec<D>>& x, double radius) const {
     if (radius > cutoff_ * (1.0 + 1e-12) || x.size() != x_at_build_.size()) {
       throw Error("NeighborSearch::within: radius beyond the cutoff, or positions of other particles");
     }
-    return Within(*this, x, radius);
+    return Within(*this, x, radius, skin_);
   }
   // The pairs within `radius` as a stored list (for the rare users that need one).
   NeighborList list_within(const std::vector<Vec<D>>& x, double radius) const;
@@ -90,6 +94,7 @@ class NeighborSearch {
 
  private:
   void build(const std::vector<Vec<D>>& x);
+  NeighborList collect(const Within& near, std::size_t n) const;
   IVec<D> cell_coord(const Vec<D>& p) const {
     IVec<D> c;
     for (int d = 0; d < D; ++d) c[d] = std::min(dims_[d] - 1, static_cast<int>((p[d] - lo_[d]) / cell_size()));
@@ -100,17 +105,23 @@ class NeighborSearch {
     for (int d = D - 1; d >= 0; --d) k = k * static_cast<std::size_t>(dims_[d]) + c[d];
     return k;
   }
-  // Cells of half the search radius, visited 2 deep: 5^D cells of (r/2)^D hold fewer particles
-  // than 3^D cells of r^D (in 2D 110 against 160 candidates per particle, in 3D 560 against 970).
+  // Cells of half the search radius, visited at most 2 deep: 5^D cells of (r/2)^D hold fewer
+  // particles than 3^D cells of r^D (in 2D 110 against 160 candidates per particle, in 3D 560
+  // against 970).
   double cell_size() const { return 0.5 * radius(); }
-  // f(j) for every particle j (i included) in the 5^D cells around i's cell at the last build.
+  // f(j) for every particle j (i included) in the cells at the last build that the box of
+  // half-width `reach` (<= radius()) around i's position then overlaps: a shorter radius than the
+  // cutoff (the stored list's) visits 3^D or 4^D cells, not 5^D. (Cutting each row to the ball
+  // as well costs more in square roots than it saves at the Laplacian's radius.)
   template <class F>
-  void visit_cells(std::size_t i, F&& f) const {
-    const IVec<D> c = cell_coord(x_at_build_[i]);
+  void visit_cells(std::size_t i, double reach, F&& f) const {
+    const Vec<D>& xb = x_at_build_[i];
+    const double h = cell_size();
+    reach += 1e-9 * h;  // cell bounds in floating point: never cut a particle off by rounding
     IVec<D> lo_c, hi_c;
     for (int d = 0; d < D; ++d) {
-      lo_c[d] = std::max(0, c[d] - 2);
-      hi_c[d] = std::min(dims_[d] - 1, c[d] + 2);
+      lo_c[d] = std::max(0, static_cast<int>(std::floor((xb[d] - reach - lo_[d]) / h)));
+      hi_c[d] = std::min(dims_[d] - 1, static_cast<int>((xb[d] + reach - lo_[d]) / h));
     }
     // The cells of one row along x are consecutive in the cell order: one run of particles each.
     IVec<D> k = lo_c;
@@ -123,7 +134,7 @@ class NeighborSearch {
         k[d] = lo_c[d];
         ++d;
       }
-      if (d == D) break;
+      if (d >= D) break;
     }
   }
 

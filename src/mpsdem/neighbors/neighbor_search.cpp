@@ -66,16 +66,19 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x) {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
-  list_ = list_within(x, list_cutoff_ + skin_);
+  list_ = collect(Within(*this, x_at_build_, list_cutoff_ + skin_, 0.0), n);  // at the build positions
   ++builds_;
 }
 
 template <int D>
 NeighborList NeighborSearch<D>::list_within(const std::vector<Vec<D>>& x, double radius) const {
+  return collect(within(x, radius), x.size());
+}
+
+template <int D>
+NeighborList NeighborSearch<D>::collect(const Within& near, std::size_t n) const {
   // Two passes over the cells: count, then fill, so the CSR is exact and the result does not
   // depend on the thread count; each row sorted by index.
-  const std::size_t n = x.size();
-  const Within near(*this, x, radius);  // at the build positions (build) the radius may reach cutoff + skin
   NeighborList out;
   out.offsets.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 256)
