@@ -90,8 +90,11 @@ void expect_landed(const std::string& name, const SlideOutcome& o, double drop) 
 // Submerged: reaches the floor at about 1.2 s (drop 0.49 m), rocks on it and is at rest by 1.7 s.
 TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed("heinrich_submarine", run_heinrich("heinrich_submarine", 2.2), 0.49); }
 
-// Subaerial: enters the water at the surface and reaches the floor at about 0.55 s (drop 0.40 m).
-TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed("heinrich_subaerial", run_heinrich("heinrich_subaerial", 1.2), 0.40); }
+// Subaerial: enters the water at the surface and reaches the floor at about 0.52 s (drop 0.40 m);
+// its front corner strikes the floor first and the wedge bounces on it for some 0.5 s, so it is
+// judged at rest 1.3 s after the release (at 1.0 s it was still rocking at 1.4 cm/s in a run that
+// differed from another only by round-off; at rest from 1.03 s in that one).
+TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed("heinrich_subaerial", run_heinrich("heinrich_subaerial", 1.5), 0.40); }
 
 }  // namespace
 }  // namespace mpsdem

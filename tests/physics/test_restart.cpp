@@ -20,7 +20,8 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 }
 
 TEST(Restart, FluidOnlyResumeIsBitwise) {
-  const std::vector<std::string> coarse{"numerics.spacing=0.0146"};
+  // Sorted by cell at steps 0, 25, 50 and 75: the resumed run sorts where the original did.
+  const std::vector<std::string> coarse{"numerics.spacing=0.0146", "numerics.sort_interval=25"};
   auto a = testing::load_simulation<2>("dam_break_2d", coarse);
   for (int k = 0; k < 40; ++k) a.advance(a.next_dt());
   BinaryWriter w;
@@ -38,6 +39,7 @@ TEST(Restart, FluidOnlyResumeIsBitwise) {
   EXPECT_TRUE(same_bits(a.particles().x, b.particles().x));
   EXPECT_TRUE(same_bits(a.particles().v, b.particles().v));
   EXPECT_TRUE(same_bits(a.particles().p, b.particles().p));
+  EXPECT_TRUE(same_bits(a.particles().id, b.particles().id));
 }
 
 TEST(Restart, StateOfAnotherCaseIsRefused) {

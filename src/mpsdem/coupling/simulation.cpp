@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "mpsdem/bodies/hydrodynamic_loads.hpp"
 #include "mpsdem/core/error.hpp"
@@ -209,10 +210,36 @@ void Simulation<D>::step_bodies(double dt) {
   for (const auto& b : bodies) b.place_particles(ps);
 }
 
+// The fluid particles in the order of the neighbour search's cells (a row of cells along x is one
+// run of memory), so that the neighbours every operator and the PPE's rows touch lie close in
+// memory; the flow scatters the lattice's initial order. The solids keep their places (layout
+// contract); the neighbour list and the AMG hierarchy, both in particle indices, are rebuilt.
+template <int D>
+void Simulation<D>::sort_fluid_by_cell() {
+  auto& ps = scene_.particles;
+  search_.update(ps.x);
+  std::vector<std::size_t> order(ps.size());
+  std::iota(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(ps.fluid_begin), std::size_t{0});
+  std::size_t k = ps.fluid_begin;
+  for (std::uint32_t j : search_.cell_order()) {
+    if (j >= ps.fluid_begin) order[k++] = j;
+  }
+  ps.permute(order);
+  search_.update(ps.x, true);
+  fluid_.refresh_solver_setup();
+}
+
 template <int D>
 StepReport Simulation<D>::advance(double dt) {
   StepReport r;
   r.dt = dt;
+  // On a schedule of the step number, as the hierarchy's rebuilds, so that a resumed run sorts
+  // where the original did.
+  const std::size_t sort_every = scene_.spec.sort_interval;
+  if (sort_every > 0 && step_ % sort_every == 0) {
+    auto t = timer_.scope(Phase::Neighbors);
+    sort_fluid_by_cell();
+  }
   // The AMG hierarchy is rebuilt on steps that are multiples of amg_reuse: a schedule of the step
   // number alone, so checkpoints (taken at such steps) resume bitwise.
   if (step_ % static_cast<std::size_t>(scene_.spec.mps.amg_reuse) == 0) fluid_.refresh_solver_setup();

@@ -79,6 +79,7 @@ class Simulation {
 
  private:
   void step_bodies(double dt);
+  void sort_fluid_by_cell();
   void warn_about_gamma();
   static constexpr double kGammaAdvisory = 0.1;  // the weight of eq. 8's density term warned above
 

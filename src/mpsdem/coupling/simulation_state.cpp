@@ -62,6 +62,7 @@ void Simulation<D>::write_state(BinaryWriter& w) const {
   w.put_vector(ps.x);
   w.put_vector(ps.v);
   w.put_vector(ps.p);
+  w.put_vector(ps.p_solved);
   w.put_vector(ps.n);
   w.put_vector(ps.kind);
   w.put_vector(ps.body);
@@ -70,6 +71,7 @@ void Simulation<D>::write_state(BinaryWriter& w) const {
   w.put_vector(ps.surface);
   w.put_vector(ps.dem);
   w.put_vector(ps.film);
+  w.put_vector(ps.id);
   w.put<std::uint64_t>(scene_.bodies.size());
   for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
     const auto& s = scene_.bodies[b].state;
@@ -112,6 +114,7 @@ void Simulation<D>::read_state(BinaryReader& r) {
   if (ps.x.size() > case_size || ps.x.size() < ps.fluid_begin) r.fail("a particle count the case cannot have");
   for (auto* v : {&ps.v, &ps.normal}) v->resize(ps.x.size());
   ps.p.resize(ps.x.size());
+  ps.p_solved.resize(ps.x.size());
   ps.n.resize(ps.x.size());
   ps.kind.resize(ps.x.size());
   ps.body.resize(ps.x.size());
@@ -119,8 +122,10 @@ void Simulation<D>::read_state(BinaryReader& r) {
   ps.surface.resize(ps.x.size());
   ps.dem.resize(ps.x.size());
   ps.film.resize(ps.x.size());
+  ps.id.resize(ps.x.size());
   read_same_size(r, ps.v, "velocity");
   read_same_size(r, ps.p, "pressure");
+  read_same_size(r, ps.p_solved, "solved pressure");
   read_same_size(r, ps.n, "number density");
   read_same_size(r, ps.kind, "kind");
   read_same_size(r, ps.body, "body");
@@ -129,6 +134,7 @@ void Simulation<D>::read_state(BinaryReader& r) {
   read_same_size(r, ps.surface, "surface");
   read_same_size(r, ps.dem, "dem");
   read_same_size(r, ps.film, "film");
+  read_same_size(r, ps.id, "particle id");
   const auto nb = r.get<std::uint64_t>();
   if (nb != scene_.bodies.size()) r.fail(fmt::format("it has {} bodies, the case {}", nb, scene_.bodies.size()));
   for (std::size_t b = 0; b < nb; ++b) {

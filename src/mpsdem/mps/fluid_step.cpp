@@ -78,7 +78,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     }
   }
 
-  // 3. PPE with the mixed source of eq. 8, warm-started from the last pressure.
+  // 3. PPE with the mixed source of eq. 8, warm-started from the last solution (before clamping).
   {
     auto t = timer.scope(Phase::PpeAssembly);
     divergence(ps, near, params_.w_density, params_.n0(), Range{0, n}, kAllKinds, u_star_, div_);
@@ -123,8 +123,12 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const std::int32_t r = system_.row_of[i];
-      if (r >= 0 && static_cast<std::size_t>(r) >= system_.unknowns) continue;  // prescribed (film)
+      if (r >= 0 && static_cast<std::size_t>(r) >= system_.unknowns) {  // prescribed (film)
+        ps.p_solved[i] = ps.p[i];
+        continue;
+      }
       double p = r >= 0 ? system_.x[system_.slot_of[i]] : 0.0;
+      ps.p_solved[i] = p;
       if (clamp && p < 0.0) p = 0.0;
       ps.p[i] = p;
     }

@@ -185,7 +185,7 @@ void assemble_right_hand_side(const ParticleSet<D>& ps, const NeighborList& near
       }
     }
     sys.b[e] = -mixed_source(src, divergence[i], ps.n[i]) + known;
-    sys.x[e] = ps.p[i];
+    sys.x[e] = ps.p_solved[i];  // unclamped: a clamped guess starts CG 10x further off
   }
 }
 
@@ -344,7 +344,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
         outer[k + 1] = static_cast<int>(entries.size());
         // div u = target after the correction, written as -(D grad)p = -source: A p = -source.
         sys.b[static_cast<Eigen::Index>(k)] = -mixed_source(src, divergence[i], ps.n[i]) + known;
-        sys.x[static_cast<Eigen::Index>(k)] = ps.p[i];
+        sys.x[static_cast<Eigen::Index>(k)] = ps.p_solved[i];
       }
     }
   }

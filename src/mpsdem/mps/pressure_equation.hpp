@@ -74,7 +74,7 @@ inline double mixed_source(const PressureSource& s, double div_u, double n) {
 }
 
 // divergence: <div u*>_i of eq. 5 for every particle; ps.n and ps.surface at the predicted
-// positions. x is set to the particles' current pressure (warm start).
+// positions. x is set to the particles' last solved pressure, before clamping (warm start).
 // near: pairs within re_density; nl: pairs within re_laplacian (read by the paper's operator only).
 // with_matrix: assemble A (solvers that need its entries); without, only D, b and x (the
 // consistent operator's product then comes from apply_pressure_operator, after

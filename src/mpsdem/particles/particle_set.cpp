@@ -21,6 +21,7 @@ void ParticleSet<D>::permute(const std::vector<std::size_t>& order) {
   gather(x, order);
   gather(v, order);
   gather(p, order);
+  gather(p_solved, order);
   gather(n, order);
   gather(kind, order);
   gather(body, order);
@@ -29,6 +30,7 @@ void ParticleSet<D>::permute(const std::vector<std::size_t>& order) {
   gather(surface, order);
   gather(dem, order);
   gather(film, order);
+  gather(id, order);
   for (auto& m : mirror) {
     if (m >= 0) m = new_index[m];
   }

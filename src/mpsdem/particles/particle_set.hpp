@@ -23,6 +23,8 @@ struct ParticleSet {
   std::vector<Vec<D>> x;               // position [m]
   std::vector<Vec<D>> v;               // velocity [m/s] (solids: the rigid velocity at the particle)
   std::vector<double> p;               // pressure [Pa]
+  std::vector<double> p_solved;        // the last PPE solution before negative pressures were
+                                       // clamped [Pa]: the next solve's initial guess
   std::vector<double> n;               // number density (eq. 3 summed), dimensionless
   std::vector<Kind> kind;
   std::vector<std::int32_t> body;      // owning body index, kNoBody for fixed walls and fluid
@@ -32,6 +34,8 @@ struct ParticleSet {
   std::vector<std::uint8_t> dem;       // 1 where the particle also takes part in DEM contact
   std::vector<std::uint8_t> film;      // 1 on solid particles in contact with another solid: their
                                        // pressure is prescribed (the wet contact film), not solved
+  std::vector<std::uint32_t> id;       // the particle's index when the case was set up: it follows
+                                       // the particle through reordering and removals (output)
   std::size_t fluid_begin = 0;         // first fluid index (see layout contract above)
 
   std::size_t size() const { return x.size(); }
@@ -43,6 +47,7 @@ struct ParticleSet {
     x.push_back(pos);
     v.push_back(Vec<D>::Zero());
     p.push_back(0.0);
+    p_solved.push_back(0.0);
     n.push_back(0.0);
     kind.push_back(k);
     body.push_back(body_id);
@@ -51,13 +56,14 @@ struct ParticleSet {
     surface.push_back(0);
     dem.push_back(0);
     film.push_back(0);
+    id.push_back(static_cast<std::uint32_t>(id.size()));
   }
 
   // Keeps the particles for which keep[i] is true, in order; returns the old index of each kept one.
   std::vector<std::size_t> compact(const std::vector<std::uint8_t>& keep);
 
   // Reorders the particles: new particle k is old particle order[k]. Indices stored in `mirror`
-  // are remapped. Used for locality sorting of the fluid range only.
+  // are remapped. Used to sort the fluid range for memory locality and to remove particles.
   void permute(const std::vector<std::size_t>& order);
 };
 

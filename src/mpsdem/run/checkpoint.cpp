@@ -13,7 +13,7 @@ namespace mpsdem {
 
 namespace {
 constexpr char kMagic[8] = {'M', 'P', 'S', 'D', 'E', 'M', 'C', 'K'};
-constexpr std::uint32_t kFormat = 1;
+constexpr std::uint32_t kFormat = 2;  // 2: particle ids (the fluid is sorted by cell), unclamped pressures
 }  // namespace
 
 template <int D>

@@ -118,6 +118,7 @@ struct CaseSpec {
   double fluid_clearance = 0.5;       // fluid lattice nodes closer than this (in l0) to a solid are dropped
   Vec<D> lattice_origin = Vec<D>::Zero();  // set to (l0/2, ...) by the reader unless given
   double neighbor_skin = 0.2;         // Verlet skin, in l0
+  std::size_t sort_interval = 100;    // the fluid sorted by neighbour cell every so many steps; 0 = never
   bool remove_escaped_fluid = false;  // fluid leaving the domain box is removed and counted, not a fault
   double max_particles = 5.0e7;       // refuse bigger cases before allocating
   std::vector<WallSpec<D>> walls;

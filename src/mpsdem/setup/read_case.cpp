@@ -159,6 +159,9 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   if (!(c.neighbor_skin >= 0.0 && c.neighbor_skin <= 2.0)) {
     t.fail("neighbor_skin", fmt::format("must be in [0, 2] particle spacings (got {})", c.neighbor_skin));
   }
+  const auto sort_interval = t.integer("sort_interval", 100);
+  if (sort_interval < 0) t.fail("sort_interval", fmt::format("must be >= 0 steps (0: never; got {})", sort_interval));
+  c.sort_interval = static_cast<std::size_t>(sort_interval);
   c.max_particles = t.positive("max_particles", 5.0e7);
   c.remove_escaped_fluid = t.boolean("remove_escaped_fluid", false);
   if (auto fs = t.optional_table("free_surface")) {
