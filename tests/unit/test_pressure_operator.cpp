@@ -108,6 +108,7 @@ TEST(PressureOperator, SolversAgreeOnTheMatrixFreeAndTheAssembledSystem) {
   op_free.size = free.b.size();
   op_free.compact = &free.compact;
   op_free.apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { apply_pressure_operator(free, x, y, scratch); };
+  op_free.sparsified = [&](CsrMatrix& m) { assemble_sparsified_operator(free, m); };  // as FluidSolver does
   PressureOperatorView op_assembled;
   op_assembled.size = assembled.b.size();
   op_assembled.matrix = &assembled.a;
@@ -135,6 +136,40 @@ TEST(PressureOperator, CompactOperatorIsSymmetricWithTheDecoupledRows) {
     }
   }
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p).eigenvalues().minCoeff(), 0.0);
+}
+
+// The matrix amg-cg sets its hierarchy up on: A's entries on the compact pattern, A's row sums,
+// the same from the matrix-free D as from the assembled A; symmetric positive definite here.
+TEST(PressureOperator, SparsifiedOperatorKeepsTheNearEntriesAndTheRowSumsOfA) {
+  Block blk = make_block();
+  PressureSystem<2> assembled, free;
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, assembled, true);
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, free, false);
+  assemble_compact_operator(blk.ps, blk.near, blk.params, assembled);
+  assemble_compact_operator(blk.ps, blk.near, blk.params, free);
+  CsrMatrix from_d, from_a;
+  assemble_sparsified_operator(free, from_d);
+  assemble_sparsified_operator(assembled, from_a);
+  const Eigen::MatrixXd m = Eigen::MatrixXd(from_d);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(assembled.a);
+  const Eigen::MatrixXd p = Eigen::MatrixXd(free.compact);
+  EXPECT_LT((m - Eigen::MatrixXd(from_a)).norm(), 1e-12 * m.norm());
+  EXPECT_LT((m - m.transpose()).norm(), 1e-12 * m.norm());
+  std::size_t dropped_somewhere = 0;
+  for (Eigen::Index k = 0; k < m.rows(); ++k) {
+    EXPECT_NEAR(m.row(k).sum(), a.row(k).sum(), 1e-12 * a.row(k).cwiseAbs().sum()) << "slot " << k;
+    for (Eigen::Index j = 0; j < m.cols(); ++j) {
+      if (j == k) continue;
+      if (p(k, j) != 0.0) {
+        EXPECT_NEAR(m(k, j), a(k, j), 1e-12 * std::abs(a(k, k))) << "slot " << k << ", " << j;
+      } else {
+        EXPECT_EQ(m(k, j), 0.0);
+        dropped_somewhere += a(k, j) != 0.0;
+      }
+    }
+  }
+  EXPECT_GT(dropped_somewhere, 0u);  // A reaches further than the pattern: something was lumped
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff(), 0.0);
 }
 
 }  // namespace

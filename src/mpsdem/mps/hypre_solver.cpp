@@ -295,9 +295,10 @@ struct HypreOperands {
 };
 
 // CG of our own on A (its product threaded, A possibly matrix-free), preconditioned by one V-cycle
-// on the compact matrix P: the hierarchy is BoomerAMG's, set up on the P of its setup step (its
-// coarse levels kept until the next setup), its finest level the current P; the cycle is our
-// threaded copy of hypre's (hypre's own when the copy is not possible).
+// over a hierarchy BoomerAMG sets up on a sparse matrix P close to A: A sparsified onto the compact
+// pattern (op.sparsified), or the compact operator itself. P and its hierarchy are those of the
+// setup step, kept until the next setup; the cycle is our threaded copy of hypre's (hypre's own
+// when the copy is not possible).
 class CompactAmgCg final : public AmgSolver {
  public:
   using AmgSolver::AmgSolver;
@@ -314,18 +315,23 @@ class CompactAmgCg final : public AmgSolver {
       HYPRE_BoomerAMGSolve(amg_.get(), hypre->matrix, hypre->r, hypre->z);
       std::copy(hypre->z_data(), hypre->z_data() + n, z.data());
     };
-    auto our_cycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(*op.compact, r, z); };
+    auto our_cycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(finest_, r, z); };
     bool rebuild = amg_.take_rebuild(n);
     const Eigen::VectorXd guess = x;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (rebuild) {
         cycle_ = MultigridCycle();  // the last hierarchy's memory free for the new one
-        hypre = std::make_unique<HypreOperands>(*op.compact, b);
+        if (op.sparsified) {
+          op.sparsified(finest_);
+        } else {
+          finest_ = *op.compact;
+        }
+        hypre = std::make_unique<HypreOperands>(finest_, b);
         HYPRE_BoomerAMGSetup(amg_.fresh(n), hypre->matrix, hypre->r, hypre->z);
         cycle_ = copy_hierarchy(amg_.get(), true);
         if (!cycle_.empty()) amg_.discard();  // our copy is all the solves need
       }
-      if (cycle_.empty() && !hypre) hypre = std::make_unique<HypreOperands>(*op.compact, b);
+      if (cycle_.empty() && !hypre) hypre = std::make_unique<HypreOperands>(finest_, b);
       x = guess;
       const SolveStats one = cycle_.empty() ? preconditioned_cg(op.apply, hypre_cycle, b, x, tolerance_, max_iterations_)
                                             : preconditioned_cg(op.apply, our_cycle, b, x, tolerance_, max_iterations_);
@@ -343,6 +349,9 @@ class CompactAmgCg final : public AmgSolver {
 
  private:
   MultigridCycle cycle_;
+  // The matrix of the last setup (sparsified A, or the compact operator), the cycle's finest
+  // level until the next setup, as its coarse levels are.
+  CsrMatrix finest_;
 };
 
 }  // namespace

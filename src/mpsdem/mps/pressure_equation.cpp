@@ -27,13 +27,12 @@ void number_unknowns(const ParticleSet<D>& ps, bool prescribed_surface, Pressure
   }
 }
 
-// (D^T v) at fluid particle f (index - fluid_begin): the sum over the rows r that see f and that
-// `take(r)` of value(r) coef(r, f). From row f itself where f is a row (coef(r, f) = -coef(f, r)
-// for a fluid row r), the rest from the kept-apart entries (DivergenceOperator::x_*).
-template <int D, class Take, class Value>
-Vec<D> column_sum(const PressureSystem<D>& sys, std::size_t f, Take&& take, Value&& value) {
+// visit(r, coef(r, f)) for every row r of D that sees fluid particle f (index - fluid_begin): from
+// row f itself where f is a row (coef(r, f) = -coef(f, r) for a fluid row r), the rest from the
+// kept-apart entries (DivergenceOperator::x_*).
+template <int D, class Visit>
+void for_each_in_column(const PressureSystem<D>& sys, std::size_t f, Visit&& visit) {
   const auto& op = sys.div;
-  Vec<D> g = Vec<D>::Zero();
   const std::size_t i = sys.fluid_begin + f;
   const std::int32_t rf = sys.row_of[i];
   if (rf >= 0) {
@@ -41,16 +40,24 @@ Vec<D> column_sum(const PressureSystem<D>& sys, std::size_t f, Take&& take, Valu
     for (std::size_t q = op.offsets[r]; q < op.offsets[r + 1]; ++q) {
       const std::uint32_t k = op.fluid[q];
       if (k == i) {
-        if (take(r)) g += value(r) * op.coef[q];
+        visit(r, op.coef[q]);
         continue;
       }
       const std::int32_t rk = sys.row_of[k];
-      if (rk >= 0 && take(static_cast<std::size_t>(rk))) g -= value(static_cast<std::size_t>(rk)) * op.coef[q];
+      if (rk >= 0) visit(static_cast<std::size_t>(rk), Vec<D>(-op.coef[q]));
     }
   }
-  for (std::size_t q = op.x_offsets[f]; q < op.x_offsets[f + 1]; ++q) {
-    if (take(op.x_row[q])) g += value(op.x_row[q]) * op.x_coef[q];
-  }
+  for (std::size_t q = op.x_offsets[f]; q < op.x_offsets[f + 1]; ++q) visit(static_cast<std::size_t>(op.x_row[q]), op.x_coef[q]);
+}
+
+// (D^T v) at fluid particle f: the sum over the rows r that see f and that `take(r)` of
+// value(r) coef(r, f).
+template <int D, class Take, class Value>
+Vec<D> column_sum(const PressureSystem<D>& sys, std::size_t f, Take&& take, Value&& value) {
+  Vec<D> g = Vec<D>::Zero();
+  for_each_in_column(sys, f, [&](std::size_t r, const Vec<D>& c) {
+    if (take(r)) g += value(r) * c;
+  });
   return g;
 }
 
@@ -482,6 +489,56 @@ void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd
 }
 
 template <int D>
+void assemble_sparsified_operator(const PressureSystem<D>& sys, CsrMatrix& m) {
+  m = sys.compact;  // the pattern, and the decoupled rows as they are
+  const std::size_t rows = sys.unknowns;
+  const std::size_t slots = sys.slot_particle.size();
+  const int* outer = m.outerIndexPtr();
+  const int* inner = m.innerIndexPtr();
+  double* value = m.valuePtr();
+  const double* compact = sys.compact.valuePtr();
+  const auto& op = sys.div;
+  const std::size_t fb = sys.fluid_begin;
+#pragma omp parallel
+  {
+    std::vector<int> at(slots, -1);  // column slot -> its entry in the current row
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < slots; ++k) {
+      const std::int32_t r = sys.row_of[sys.slot_particle[k]];
+      if (r < 0 || static_cast<std::size_t>(r) >= rows) continue;
+      for (int q = outer[k]; q < outer[k + 1]; ++q) at[static_cast<std::size_t>(inner[q])] = q;
+      double dropped = 0.0;
+      auto add = [&](std::size_t column_slot, double a) {
+        const int q = at[column_slot];
+        if (q >= 0) {
+          value[q] += a;
+        } else {
+          dropped += a;
+        }
+      };
+      if (sys.assembled) {
+        for (int q = outer[k]; q < outer[k + 1]; ++q) value[q] = 0.0;
+        for (CsrMatrix::InnerIterator it(sys.a, static_cast<Eigen::Index>(k)); it; ++it) {
+          add(static_cast<std::size_t>(it.col()), it.value());
+        }
+      } else {
+        // A = D D^T + the stabiliser's share of the compact operator (apply_pressure_operator).
+        for (int q = outer[k]; q < outer[k + 1]; ++q) value[q] = sys.stabiliser_share * compact[q];
+        const auto row = static_cast<std::size_t>(r);
+        for (std::size_t e = op.offsets[row]; e < op.offsets[row + 1]; ++e) {
+          const Vec<D>& c = op.coef[e];
+          for_each_in_column(sys, op.fluid[e] - fb, [&](std::size_t r2, const Vec<D>& c2) {
+            if (r2 < rows) add(static_cast<std::size_t>(sys.slot_of[sys.particle_of[r2]]), c.dot(c2));
+          });
+        }
+      }
+      value[outer[k]] += dropped;  // the diagonal comes first in each row
+      for (int q = outer[k]; q < outer[k + 1]; ++q) at[static_cast<std::size_t>(inner[q])] = -1;
+    }
+  }
+}
+
+template <int D>
 void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
                        const MpsParameters<D>& params, const PressureSystem<D>& sys,
                        std::vector<Vec<D>>& grad) {
@@ -509,6 +566,8 @@ template void apply_pressure_operator<2>(const PressureSystem<2>&, const Eigen::
                                          std::vector<Vec<2>>&);
 template void apply_pressure_operator<3>(const PressureSystem<3>&, const Eigen::VectorXd&, Eigen::VectorXd&,
                                          std::vector<Vec<3>>&);
+template void assemble_sparsified_operator<2>(const PressureSystem<2>&, CsrMatrix&);
+template void assemble_sparsified_operator<3>(const PressureSystem<3>&, CsrMatrix&);
 template void assemble_compact_operator<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&, PressureSystem<2>&);
 template void assemble_compact_operator<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&, PressureSystem<3>&);
 template void pressure_gradient<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,

@@ -101,6 +101,16 @@ template <int D>
 void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& near,
                                const MpsParameters<D>& params, PressureSystem<D>& sys);
 
+// m = A restricted to the compact operator's pattern (the pairs within re_density), each row's
+// dropped entries added to its diagonal, so that the row sums (A's action on a constant, the
+// smooth mode AMG must keep) are A's: the matrix amg-cg builds its hierarchy on. As a
+// preconditioner for A it needs a third fewer CG iterations than the compact operator itself
+// (Heinrich at l0 = 0.01 m, first 300 steps: 10.4 against 15.8), and it does not degrade as the
+// particles leave their lattice (the compact eq. 6 and D D^T drift apart there). Called after
+// assemble_compact_operator; from D (matrix-free) or from the assembled A.
+template <int D>
+void assemble_sparsified_operator(const PressureSystem<D>& sys, CsrMatrix& m);
+
 // grad p at the fluid particles, the one that matches the assembled operator: -D^T p for the
 // consistent operator, eq. 4 (dummies carrying their wall particle's pressure) for the Laplacian.
 // near: pairs within re_density.

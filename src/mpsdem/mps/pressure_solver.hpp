@@ -23,6 +23,9 @@ struct PressureOperatorView {
   const CsrMatrix* matrix = nullptr;                                     // A, or nullptr
   std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)> apply;  // y = A x
   const CsrMatrix* compact = nullptr;                                    // or nullptr
+  // Fills the matrix an AMG preconditioner is built on, on the compact pattern
+  // (assemble_sparsified_operator); when empty, the compact operator is used.
+  std::function<void(CsrMatrix&)> sparsified;
   Eigen::Index size = 0;
 };
 
