@@ -95,7 +95,9 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     PressureOperatorView op;
     op.size = system_.b.size();
     op.compact = solver_->uses_compact_operator() ? &system_.compact : nullptr;
-    if (op.compact) op.sparsified = [this](CsrMatrix& m) { assemble_sparsified_operator(system_, m); };
+    if (op.compact && params_.amg_on_sparsified) {
+      op.sparsified = [this](CsrMatrix& m) { assemble_sparsified_operator(system_, m); };
+    }
     if (system_.assembled) {
       op.matrix = &system_.a;
       op.apply = [this](const Eigen::VectorXd& x, Eigen::VectorXd& y) { y.noalias() = system_.a * x; };

@@ -315,23 +315,22 @@ class CompactAmgCg final : public AmgSolver {
       HYPRE_BoomerAMGSolve(amg_.get(), hypre->matrix, hypre->r, hypre->z);
       std::copy(hypre->z_data(), hypre->z_data() + n, z.data());
     };
-    auto our_cycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(finest_, r, z); };
+    // The finest level: the sparsified A of the last setup, kept until the next one, or the
+    // current compact operator (no copy: the least memory).
+    const CsrMatrix& finest = op.sparsified ? finest_ : *op.compact;
+    auto our_cycle = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(finest, r, z); };
     bool rebuild = amg_.take_rebuild(n);
     const Eigen::VectorXd guess = x;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (rebuild) {
         cycle_ = MultigridCycle();  // the last hierarchy's memory free for the new one
-        if (op.sparsified) {
-          op.sparsified(finest_);
-        } else {
-          finest_ = *op.compact;
-        }
-        hypre = std::make_unique<HypreOperands>(finest_, b);
+        if (op.sparsified) op.sparsified(finest_);
+        hypre = std::make_unique<HypreOperands>(finest, b);
         HYPRE_BoomerAMGSetup(amg_.fresh(n), hypre->matrix, hypre->r, hypre->z);
         cycle_ = copy_hierarchy(amg_.get(), true);
         if (!cycle_.empty()) amg_.discard();  // our copy is all the solves need
       }
-      if (cycle_.empty() && !hypre) hypre = std::make_unique<HypreOperands>(finest_, b);
+      if (cycle_.empty() && !hypre) hypre = std::make_unique<HypreOperands>(finest, b);
       x = guess;
       const SolveStats one = cycle_.empty() ? preconditioned_cg(op.apply, hypre_cycle, b, x, tolerance_, max_iterations_)
                                             : preconditioned_cg(op.apply, our_cycle, b, x, tolerance_, max_iterations_);
@@ -349,8 +348,8 @@ class CompactAmgCg final : public AmgSolver {
 
  private:
   MultigridCycle cycle_;
-  // The matrix of the last setup (sparsified A, or the compact operator), the cycle's finest
-  // level until the next setup, as its coarse levels are.
+  // With op.sparsified: the matrix of the last setup, the cycle's finest level until the next
+  // setup, as its coarse levels are.
   CsrMatrix finest_;
 };
 

@@ -11,8 +11,8 @@ namespace mpsdem {
 // "amg-cg-full": hypre's CG on A, BoomerAMG built on A.
 std::unique_ptr<PressureSolver> make_hypre_amg_cg(double tolerance, int max_iterations);
 // "amg-cg": CG on A (threaded products; A may be matrix-free), one BoomerAMG V-cycle built on
-// the compact operator as the preconditioner: a hierarchy several times cheaper to build and to
-// cycle through.
+// A sparsified onto the compact pattern (or the compact operator) as the preconditioner: a
+// hierarchy several times cheaper to build and to cycle through.
 std::unique_ptr<PressureSolver> make_compact_amg_cg(double tolerance, int max_iterations);
 
 // For the tests: one V-cycle z = M^-1 r by hypre and by our threaded copy of its hierarchy, for

@@ -42,6 +42,9 @@ struct MpsParameters {
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
   int solver_max_iterations = 2000;
   int amg_reuse = 10;              // amg-cg: rebuild the AMG hierarchy every amg_reuse steps
+  // amg-cg: set the hierarchy up on A sparsified onto the compact pattern (fewer iterations, one
+  // more matrix kept) or on the compact operator itself (the least memory).
+  bool amg_on_sparsified = true;
 
   // The weight of the density term of eq. 8 at a step dt.
   double gamma_at(double dt) const {

@@ -43,8 +43,8 @@ class PressureSolver {
 };
 
 // Names: "cg-jacobi" (CG, diagonal preconditioner), "cg-ic" (CG, incomplete Cholesky) and, when
-// built with hypre, "amg-cg" (CG on A, one BoomerAMG V-cycle built on the compact operator as the
-// preconditioner) and "amg-cg-full" (hypre's CG, BoomerAMG built on A itself); the AMG hierarchies
+// built with hypre, "amg-cg" (CG on A, one BoomerAMG V-cycle built on A sparsified onto the
+// compact pattern as the preconditioner) and "amg-cg-full" (hypre's CG, BoomerAMG built on A itself); the AMG hierarchies
 // are rebuilt on refresh_setup().
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
                                                      int max_iterations);

@@ -335,6 +335,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
               {"gamma", m.gamma}, {"gamma_speed_m_s", m.gamma_speed}};
   j["solver"] = {{"name", m.pressure_solver}, {"tolerance", m.solver_tolerance},
                  {"amg_reuse", m.amg_reuse},
+                 {"amg_matrix", m.amg_on_sparsified ? "sparsified" : "compact"},
                  {"iterations_total", pr.ppe_iterations},
                  {"iterations_mean", result.steps ? double(pr.ppe_iterations) / double(result.steps) : 0.0},
                  {"iterations_max", pr.ppe_max_iterations}};

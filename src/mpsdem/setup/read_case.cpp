@@ -149,6 +149,7 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   if (m.solver_max_iterations < 1) t.fail("solver_max_iterations", "must be >= 1");
   m.amg_reuse = static_cast<int>(t.integer("amg_reuse", 10));
   if (m.amg_reuse < 1 || m.amg_reuse > 1000) t.fail("amg_reuse", fmt::format("must be in [1, 1000] (got {})", m.amg_reuse));
+  m.amg_on_sparsified = t.choice("amg_matrix", {"sparsified", "compact"}, "sparsified") == "sparsified";
   c.fluid_clearance = t.number("fluid_clearance", 0.5);
   if (!(c.fluid_clearance >= 0.0 && c.fluid_clearance < 1.5)) {
     t.fail("fluid_clearance", fmt::format("must be in [0, 1.5) particle spacings (got {})", c.fluid_clearance));
