@@ -63,12 +63,25 @@ Block make_block() {
   return b;
 }
 
+// The block's system twice: with A assembled and matrix-free, each with its compact operator.
+struct Systems {
+  PressureSystem<2> assembled, free;
+};
+
+Systems assemble_both(const Block& blk) {
+  Systems s;
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, s.assembled, true);
+  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, s.free, false);
+  assemble_compact_operator(blk.ps, blk.near, blk.params, s.assembled);
+  assemble_compact_operator(blk.ps, blk.near, blk.params, s.free);
+  return s;
+}
+
 TEST(PressureOperator, MatrixFreeProductEqualsTheAssembledMatrix) {
   Block blk = make_block();
-  PressureSystem<2> assembled, free;
-  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, assembled, true);
-  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, free, false);
-  assemble_compact_operator(blk.ps, blk.near, blk.params, free);
+  Systems both = assemble_both(blk);
+  PressureSystem<2>& assembled = both.assembled;
+  PressureSystem<2>& free = both.free;
   ASSERT_TRUE(assembled.assembled);
   ASSERT_FALSE(free.assembled);
   ASSERT_EQ(assembled.b.size(), free.b.size());
@@ -96,10 +109,9 @@ TEST(PressureOperator, SolversAgreeOnTheMatrixFreeAndTheAssembledSystem) {
   const auto names = pressure_solver_names();
   if (std::find(names.begin(), names.end(), "amg-cg") == names.end()) GTEST_SKIP() << "built without hypre";
   Block blk = make_block();
-  PressureSystem<2> assembled, free;
-  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, assembled, true);
-  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, free, false);
-  assemble_compact_operator(blk.ps, blk.near, blk.params, free);
+  Systems both = assemble_both(blk);
+  PressureSystem<2>& assembled = both.assembled;
+  PressureSystem<2>& free = both.free;
   auto amg = make_pressure_solver("amg-cg", 1e-10, 500);
   auto jacobi = make_pressure_solver("cg-jacobi", 1e-10, 5000);
   ASSERT_FALSE(amg->needs_matrix());
@@ -142,11 +154,9 @@ TEST(PressureOperator, CompactOperatorIsSymmetricWithTheDecoupledRows) {
 // the same from the matrix-free D as from the assembled A; symmetric positive definite here.
 TEST(PressureOperator, SparsifiedOperatorKeepsTheNearEntriesAndTheRowSumsOfA) {
   Block blk = make_block();
-  PressureSystem<2> assembled, free;
-  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, assembled, true);
-  assemble_pressure_system(blk.ps, blk.near, blk.all, blk.params, 1e-3, blk.div, free, false);
-  assemble_compact_operator(blk.ps, blk.near, blk.params, assembled);
-  assemble_compact_operator(blk.ps, blk.near, blk.params, free);
+  const Systems both = assemble_both(blk);
+  const PressureSystem<2>& assembled = both.assembled;
+  const PressureSystem<2>& free = both.free;
   CsrMatrix from_d, from_a;
   assemble_sparsified_operator(free, from_d);
   assemble_sparsified_operator(assembled, from_a);
