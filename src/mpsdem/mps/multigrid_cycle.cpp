@@ -113,8 +113,8 @@ MultigridCycle::MultigridCycle(std::vector<Level> levels, const CsrMatrix& coars
 void MultigridCycle::apply(const CsrMatrix& finest, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   const std::size_t coarse = levels_.size();
   if (finest.rows() != size() || r.size() != size()) throw Error("multigrid cycle: size mismatch");
-  // Down: one Jacobi sweep from zero, u = f / l1, and the residual f - A u restricted, in one pass
-  // over A (u is not stored: the up pass forms it again, the same bits).
+  // Down: one Jacobi sweep from zero, u = f / l1 (kept for the up pass), then the residual f - A u
+  // formed row by row as the restriction reads it (one pass over A, no residual vector).
   for (std::size_t l = 0; l < coarse; ++l) {
     const Level& lv = levels_[l];
     const CsrMatrix& a = l == 0 ? finest : lv.a;
