@@ -24,7 +24,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from mpsdem_csv import read_csv  # noqa: E402
+from mpsdem_csv import comments, read_csv  # noqa: E402
 from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak, richardson  # noqa: E402
 from mpsdem_plot import free_surface_profile, nearest_frames, release_time  # noqa: E402
 from mpsdem_vtk import KIND_FLUID, KIND_WALL, read_vtp, series_files  # noqa: E402
@@ -41,6 +41,7 @@ HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt
 # early (mpsdem stops cleanly on SIGTERM): the report uses the time it reached.
 CONVERGENCE_SLIDE = (0.04, 0.02, 0.01, 0.005)
 CONVERGENCE_DAM_BREAK = (0.0073, 0.00365, 0.001825)  # L/20, L/40, L/80
+COLLISIONS = ((0.2, 1.0), (0.5, 1.0), (0.9, 1.0), (0.5, 2.0))  # (e, target over striker mass), as the C++ test
 
 
 MIN_ORDER = 0.5  # below it the differences barely shrink: no extrapolation or GCI is quoted
@@ -375,6 +376,61 @@ def restitution(runs, out):
         ratio = b["vy_m_s"][after] / -b["vy_m_s"][first - 1]
         tol = tolerance("restitution", "restitution")
         s.check(f"e = {e}", f"{ratio:.4f}", f"within {pct(tol)}", abs(ratio - e) < tol * e)
+    return s
+
+
+def body_mass(path):
+    """The mass a bodies/<name>.csv names in its first comment line [kg, per metre in 2D]."""
+    import re
+    return float(re.search(r"mass ([0-9.eE+-]+) kg", comments(path)[0]).group(1))
+
+
+def body_contact(collisions, stack, out):
+    """collisions: (e, mass ratio, run) of the head-on impacts; stack: the blocks stacked at rest."""
+    s = Section("Contact between two bodies (`cases/body_contact`)", collisions[0][2],
+                "A block at 1 m/s hitting a block at rest, no gravity: the velocities after the impact "
+                "against the analytic one-dimensional collision with the set e (targets: e within 3 %, each "
+                "velocity within 0.01 v0, momentum unchanged to 1e-9); two blocks stacked on the floor at "
+                "rest (`stack.toml`: speeds under 1e-4 m/s, each carrying what lies on it within 0.1 %).",
+                others=[r for _, _, r in collisions[1:]] + [stack])
+    a = ref("body_contact", "analytic_head_on_collision.csv")
+    for e, ratio, run in collisions:
+        k = int(np.nonzero((a["e"] == e) & (a["mass_ratio"] == ratio))[0][0])
+        striker, target = run.csv("bodies/striker.csv"), run.csv("bodies/target.csv")
+        v1, v2 = striker["vx_m_s"][-1], target["vx_m_s"][-1]
+        m1, m2 = (body_mass(os.path.join(run.dir, "bodies", f"{n}.csv")) for n in ("striker", "target"))
+        p0, p1 = m1 * striker["vx_m_s"][0], m1 * v1 + m2 * v2
+        e_meas = v2 - v1
+        tol_e, tol_v = tolerance("body_contact", "restitution"), tolerance("body_contact", "velocity")
+        s.check(f"e = {e}, m2/m1 = {ratio:g}: measured e", f"{e_meas:.4f} ({100 * (e_meas - e) / e:+.2f} %)",
+                f"within {pct(tol_e)}", abs(e_meas - e) < tol_e * e)
+        s.check(f"e = {e}, m2/m1 = {ratio:g}: velocities after", f"{v1:+.4f} / {v2:.4f} m/s (exact "
+                f"{a['striker_after_over_v0'][k]:+.4f} / {a['target_after_over_v0'][k]:.4f})", f"within {tol_v:g} v0",
+                max(abs(v1 - a["striker_after_over_v0"][k]), abs(v2 - a["target_after_over_v0"][k])) < tol_v)
+        s.check(f"e = {e}, m2/m1 = {ratio:g}: momentum change", f"{abs(p1 - p0) / p0:.1e}",
+                f"below {tolerance('body_contact', 'momentum'):g}", abs(p1 - p0) / p0 < tolerance("body_contact", "momentum"))
+    lower, upper = stack.csv("bodies/lower.csv"), stack.csv("bodies/upper.csv")
+    speed = max(np.hypot(b["vx_m_s"][-1], b["vy_m_s"][-1]) for b in (lower, upper))
+    s.check("stack: largest speed at the end", f"{speed:.2e} m/s", f"below {tolerance('body_contact', 'rest_speed'):g} m/s",
+            speed < tolerance("body_contact", "rest_speed"))
+    tol_w = tolerance("body_contact", "carried_weight")
+    for name, b in (("upper", upper), ("lower", lower)):
+        f = b["Fy_contact_normal_N"][-1]
+        weight = -b["Fy_gravity_N"][-1]
+        s.check(f"stack: contact force on the {name} block / its weight", f"{f / weight:.5f}", f"1 +- {tol_w:g}",
+                abs(f / weight - 1.0) < tol_w)
+
+    def draw(ax):
+        for e, ratio, run in collisions:
+            if e != 0.5:
+                continue
+            k = int(np.nonzero((a["e"] == e) & (a["mass_ratio"] == ratio))[0][0])
+            for name, style in (("striker", "-"), ("target", "--")):
+                b = run.csv(f"bodies/{name}.csv")
+                ax.plot(b["time"], b["vx_m_s"], style, label=f"{name}, e = {e}, m2/m1 = {ratio:g}")
+                ax.axhline(a[f"{name}_after_over_v0"][k], color="k", ls=":", lw=0.8)
+        label_axes(ax, "t [s]", "velocity along x [m/s]")
+    s.figures.append(figure(os.path.join(out, "body_contact_collision.png"), draw))
     return s
 
 
@@ -732,6 +788,11 @@ def main():
     runs["block_floor"] = Run("block_floor", "block_on_floor/case.toml", [], run_root)
     for e in (0.2, 0.5, 0.9):
         runs[f"rest_{e}"] = Run(f"rest_{e}", "restitution/case.toml", [f"dem.contacts[0].restitution={e}"], run_root)
+    for e, ratio in COLLISIONS:
+        runs[f"collide_{e}_{ratio:g}"] = Run(f"collide_{e}_{ratio:g}", "body_contact/case.toml",
+                                             [f"dem.contacts[0].restitution={e}", f"bodies[1].density={2000 * ratio:g}"],
+                                             run_root)
+    runs["stack"] = Run("stack", "body_contact/stack.toml", [], run_root)
     # Heinrich end times: the release (0.2 s, bodies[0].release_time) plus the slide.
     runs["sub_0.02"] = Run("sub_0.02", "heinrich_submarine/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
     runs["aer_0.02"] = Run("aer_0.02", "heinrich_subaerial/case.toml", HEINRICH_COARSE + ["time.end=1.7"], run_root)
@@ -784,6 +845,7 @@ def main():
         lambda: lobovsky(runs["lobovsky"], out),
         lambda: dry_incline([runs["dry_027"], runs["dry_036"]], out),
         lambda: restitution([runs[f"rest_{e}"] for e in (0.2, 0.5, 0.9)], out),
+        lambda: body_contact([(e, r, runs[f"collide_{e}_{r:g}"]) for e, r in COLLISIONS], runs["stack"], out),
         lambda: flotation(runs["float_500"], out, 0.01),
         lambda: block_on_floor(runs["block_floor"], out),
         lambda: heinrich(runs["sub_0.02"], out, "submarine", 0.49, 0.27, 0.02),

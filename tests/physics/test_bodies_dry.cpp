@@ -1,5 +1,6 @@
 // DEM contact without water: a block on a 45 degree plane against the analytic Coulomb solution,
-// restitution of a dropped block, and a block at rest staying at rest.
+// restitution of a dropped block, a block at rest staying at rest, and contact between two bodies
+// (a head-on collision against the analytic one, two blocks stacked at rest).
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -92,6 +93,70 @@ TEST(RestingBlock, StaysAtRestOnTheFloor) {
   std::printf("block on the floor: speed after 0.1 s %.3e m/s, overlap %.3e m\n", speed, sim.dem_stats()[0].max_overlap);
   EXPECT_LT(speed, 1e-4);
   EXPECT_LT(sim.dem_stats()[0].max_overlap, 1e-3 * sim.spec().mps.spacing + 20 * 9.81 / (11 * 7e8));
+}
+
+// Body against body: a striker at v0 = 1 m/s hits a target at rest, no gravity. After the impact
+// the velocities are those of the one-dimensional collision with the set e (reference/).
+struct Collision {
+  double striker = 0.0, target = 0.0;  // velocities after the impact [m/s]
+  double momentum_change = 0.0;        // |p_end - p_start| / p_start
+  double largest_spin = 0.0;           // |omega| of either body [rad/s]
+};
+
+Collision collide(double e, double mass_ratio) {
+  auto sim = testing::load_simulation<2>(
+      "body_contact", {fmt::format("dem.contacts[0].restitution={}", e), fmt::format("bodies[1].density={}", 2000.0 * mass_ratio)});
+  const double m1 = sim.bodies()[0].mass, m2 = sim.bodies()[1].mass;
+  const double p0 = m1 * sim.bodies()[0].state.velocity.x() + m2 * sim.bodies()[1].state.velocity.x();
+  Collision c;
+  testing::run_until(sim, sim.spec().time.end, [&](const Simulation<2>& s) {
+    c.largest_spin = std::max({c.largest_spin, std::abs(s.bodies()[0].state.omega), std::abs(s.bodies()[1].state.omega)});
+  });
+  c.striker = sim.bodies()[0].state.velocity.x();
+  c.target = sim.bodies()[1].state.velocity.x();
+  c.momentum_change = std::abs(m1 * c.striker + m2 * c.target - p0) / std::abs(p0);
+  return c;
+}
+
+TEST(BodyCollision, VelocitiesAfterTheImpactAreTheAnalyticOnes) {
+  const auto ref = testing::read_reference("body_contact", "analytic_head_on_collision.csv");
+  const auto& es = ref.column("e");
+  const auto& ratios = ref.column("mass_ratio");
+  for (std::size_t k = 0; k < es.size(); ++k) {
+    const double e = es[k], r = ratios[k];
+    // Each mass ratio at every e would double the run time; the ratio 2 is checked at e = 0.5.
+    if (r != 1.0 && e != 0.5) continue;
+    const auto c = collide(e, r);
+    const double v1 = ref.column("striker_after_over_v0")[k], v2 = ref.column("target_after_over_v0")[k];
+    const double measured_e = c.target - c.striker;  // v0 = 1 m/s
+    std::printf("e = %.1f, m2/m1 = %.0f: striker %+.5f m/s (exact %+.5f), target %.5f (exact %.5f), e measured %.4f "
+                "(%+.2f %%), momentum change %.1e, largest spin %.1e rad/s\n",
+                e, r, c.striker, v1, c.target, v2, measured_e, 100 * (measured_e - e) / e, c.momentum_change,
+                c.largest_spin);
+    EXPECT_NEAR(measured_e, e, testing::tolerance("body_contact", "restitution") * e);
+    EXPECT_NEAR(c.striker, v1, testing::tolerance("body_contact", "velocity"));
+    EXPECT_NEAR(c.target, v2, testing::tolerance("body_contact", "velocity"));
+    EXPECT_LT(c.momentum_change, testing::tolerance("body_contact", "momentum"));
+    EXPECT_LT(c.largest_spin, 1e-6);  // a symmetric impact turns neither body
+  }
+}
+
+// NUMERICS trap 2 for two bodies: blocks drawn stacked on the floor stay at rest, the upper one
+// carried by the lower with its weight, the lower by the floor with both.
+TEST(StackedBlocks, StayAtRestEachCarryingWhatLiesOnIt) {
+  auto sim = testing::load_simulation<2>("body_contact", {}, "stack.toml");
+  testing::run_until(sim, sim.spec().time.end, [](const Simulation<2>&) {});
+  const double g = -sim.spec().mps.gravity.y();
+  const double speed = std::max(sim.bodies()[0].state.velocity.norm(), sim.bodies()[1].state.velocity.norm());
+  const double upper_weight = sim.bodies()[1].mass * g, lower_weight = sim.bodies()[0].mass * g;
+  const double on_upper = sim.body_loads()[1].contact_normal.force.y();
+  const double on_lower = sim.body_loads()[0].contact_normal.force.y();  // floor (both weights) less the upper block
+  std::printf("stacked blocks: largest speed after %.2f s %.3e m/s; contact on the upper %.4f N/m (weight %.4f), "
+              "on the lower %.4f N/m (weight %.4f)\n",
+              sim.time(), speed, on_upper, upper_weight, on_lower, lower_weight);
+  EXPECT_LT(speed, testing::tolerance("body_contact", "rest_speed"));
+  EXPECT_NEAR(on_upper, upper_weight, testing::tolerance("body_contact", "carried_weight") * upper_weight);
+  EXPECT_NEAR(on_lower, lower_weight, testing::tolerance("body_contact", "carried_weight") * lower_weight);
 }
 
 }  // namespace
