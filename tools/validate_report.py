@@ -434,21 +434,22 @@ def body_contact(collisions, stack, out):
     return s
 
 
-def lowest_corner(run_dir, body):
+def lowest_corner(run_dir, body, index=0):
     """Height of the body's lowest corner in time: the polygon of the run's case.toml moved by the
     body's pose (centre of mass and angle)."""
-    poly, com = body_polygon(run_dir)
+    poly, com = body_polygon(run_dir, index)
     rel = poly - com
     th = body["angle_rad"]
     ys_world = body["y_m"][:, None] + np.sin(th)[:, None] * rel[None, :, 0] + np.cos(th)[:, None] * rel[None, :, 1]
     return ys_world.min(axis=1)
 
 
-def leaks(run_dir, body, l0):
+def leaks(run_dir, body, l0, index=0):
     """Fluid particles more than l0/2 behind the ramp (x + y = 1 for x < 1) or the floor, and
-    inside the wedge at its pose, summed over every frame: (behind, inside, frames)."""
+    inside the wedge (body number index, its rows `body`) at its pose, summed over every frame:
+    (behind, inside, frames)."""
     from matplotlib.path import Path
-    poly, com = body_polygon(run_dir)
+    poly, com = body_polygon(run_dir, index)
     behind = inside = frames = 0
     for t, path in series_files(os.path.join(run_dir, "series.pvd")):
         f = read_vtp(path)
@@ -473,16 +474,59 @@ def leaks(run_dir, body, l0):
     return behind, inside, frames
 
 
-def body_polygon(run_dir):
-    """The first body's polygon in the run's case.toml and its centroid."""
+def body_polygon(run_dir, index=0):
+    """A body's polygon in the run's case.toml (the first body's by default) and its centroid."""
     import tomllib
     with open(os.path.join(run_dir, "case.toml"), "rb") as f:
-        poly = np.array(tomllib.load(f)["bodies"][0]["polygon"], float)
+        poly = np.array(tomllib.load(f)["bodies"][index]["polygon"], float)
     x, y = poly[:, 0], poly[:, 1]
     xs, ys = np.roll(x, -1), np.roll(y, -1)
     c = x * ys - xs * y
     area = c.sum() / 2
     return poly, np.array([((x + xs) * c).sum(), ((y + ys) * c).sum()]) / (6 * area)
+
+
+def two_slides(run, out, l0):
+    """Two wedges on the Heinrich ramp (cases/two_slides), as TwoSlides.RearCatchesTheFrontWithoutPassingIntoIt."""
+    s = Section(f"Two slides on one ramp, l0 = {l0} m (`cases/two_slides`)", run,
+                "Two wedges 0.24 m x 0.24 m, density 2000, under 1 m of water on the Heinrich ramp: the rear one "
+                "(mu = 0.27) catches the front one (mu = 0.5) and pushes it. No measured data: checked are the "
+                "contact between them on the ramp (before the front one lands), the overlaps (< 0.1 l0, with the "
+                "walls or with each other), no water inside either wedge or behind the ramp, and the front wedge "
+                "landed (lowest corner drop 0.24 m within one l0) and at rest at the end. The rear one rides over "
+                "the front one afterwards and is still moving at the end.")
+    t_corner, t_overlap, t_speed = (tolerance("two_slides", k) for k in ("corner_drop", "overlap", "final_speed"))
+    rows = {name: run.csv(f"bodies/{name}.csv") for name in ("front", "rear")}
+    t_release = release_time(run.dir)
+    touching = rows["rear"]["body_contacts"] > 0
+    first = rows["rear"]["time"][np.argmax(touching)] - t_release if touching.any() else float("nan")
+    s.check("first contact between the wedges, after the release", f"{first:.3f} s" if touching.any() else "none",
+            "before the front one lands (0.7 s)", bool(touching.any()) and first < 0.7)
+    for index, name in enumerate(("front", "rear")):
+        b = rows[name]
+        overlap = b["max_overlap_m"].max()
+        s.check(f"{name}: deepest DEM overlap", f"{overlap:.2e} m ({overlap / l0:.3f} l0)", f"< {t_overlap:g} l0",
+                overlap < t_overlap * l0)
+        behind, inside, frames = leaks(run.dir, b, l0, index)
+        s.check(f"{name}: fluid behind the ramp / inside the wedge by more than l0/2 (in {frames} frames)",
+                f"{behind} / {inside}", "0 / 0", behind == 0 and inside == 0)
+        low = lowest_corner(run.dir, b, index)
+        speed = np.hypot(b["vx_m_s"][-1], b["vy_m_s"][-1])
+        if name == "front":
+            s.check("front: drop of the lowest corner at the end", f"{low[0] - low[-1]:.4f} m",
+                    f"0.24 m +- {t_corner * l0:g}", abs(low[0] - low[-1] - 0.24) <= t_corner * l0)
+            s.check("front: final speed", f"{speed:.2e} m/s", f"< {t_speed:g} m/s", speed < t_speed)
+        else:
+            s.check("rear: lowest corner at the end, final speed", f"y = {low[-1]:.3f} m, {speed:.2f} m/s", "", None)
+
+    def draw(ax):
+        for name in ("front", "rear"):
+            b = rows[name]
+            ax.plot(b["time"] - t_release, b["y_m"][0] - b["y_m"], label=f"{name}: drop of the centre of mass")
+        ax.axvline(first, color="k", ls=":", lw=0.8, label="first contact")
+        label_axes(ax, "t after the release [s]", "drop [m]")
+    s.figures.append(figure(os.path.join(out, "two_slides.png"), draw))
+    return s
 
 
 def step_comparison(fixed, cfl, out):
@@ -796,6 +840,7 @@ def main():
     # Heinrich end times: the release (0.2 s, bodies[0].release_time) plus the slide.
     runs["sub_0.02"] = Run("sub_0.02", "heinrich_submarine/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
     runs["aer_0.02"] = Run("aer_0.02", "heinrich_subaerial/case.toml", HEINRICH_COARSE + ["time.end=1.7"], run_root)
+    runs["two_slides"] = Run("two_slides", "two_slides/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
     if not args.quick:
         for dt in STUDY_STEPS:
             runs[f"sub_0.02_dt{dt}"] = Run(f"sub_0.02_dt{dt}", "heinrich_submarine/case.toml",
@@ -850,6 +895,7 @@ def main():
         lambda: block_on_floor(runs["block_floor"], out),
         lambda: heinrich(runs["sub_0.02"], out, "submarine", 0.49, 0.27, 0.02),
         lambda: heinrich(runs["aer_0.02"], out, "subaerial", 0.40, 0.36, 0.02),
+        lambda: two_slides(runs["two_slides"], out, 0.02),
     ]
     if convergence:
         builders += [lambda: slide_convergence([convergence[f"conv_sub_{h:g}"] for h in CONVERGENCE_SLIDE], out),

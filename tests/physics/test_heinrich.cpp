@@ -1,6 +1,6 @@
 // The paper's two cases at a coarse spacing (l0 = 0.02 m, CFL-limited fluid step, DEM step of
 // Table 2): the wedge slides to the floor and stops there, it never sinks into the ramp, and no
-// water passes through the ramp or the wedge.
+// water passes through the ramp or the wedge. And two wedges on the same ramp (cases/two_slides).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,9 +17,14 @@ constexpr double kSpacing = 0.02;
 struct SlideOutcome {
   double corner_drop = 0.0;     // drop of the wedge's lowest corner [m]
   double final_speed = 0.0;     // of the centre of mass [m/s]
-  double max_overlap = 0.0;     // deepest DEM overlap over the run [m]
-  std::size_t below_ramp = 0;   // fluid particles found more than l0/2 behind the ramp or floor
+  double max_overlap = 0.0;     // deepest DEM overlap over the run, with walls or other bodies [m]
   std::size_t inside_slide = 0; // fluid particles found more than l0/2 inside the wedge
+  double first_body_contact = -1.0;  // time of the first contact with another body [s]; -1: none
+};
+
+struct RunOutcome {
+  std::vector<SlideOutcome> slides;  // one per body
+  std::size_t below_ramp = 0;        // fluid particles found more than l0/2 behind the ramp or floor
   std::size_t fluid_start = 0, fluid_end = 0;
 };
 
@@ -36,65 +41,104 @@ double lowest(const std::vector<Vec<2>>& poly) {
   return y;
 }
 
-SlideOutcome run_heinrich(const std::string& name, double t_end) {
+// Whether x lies inside the polygon by more than l0/2.
+bool deep_inside(const std::vector<Vec<2>>& poly, const Vec<2>& x) {
+  if (!point_in_polygon(poly, x, 0.0)) return false;
+  double d = 1e9;
+  for (std::size_t k = 0, j = poly.size() - 1; k < poly.size(); j = k++) d = std::min(d, distance_to_segment(x, poly[j], poly[k]));
+  return d > 0.5 * kSpacing;
+}
+
+// Runs a case on the Heinrich ramp (x + y = 1 for x < 1, the floor y = 0 beyond) with one or more
+// wedges, checking for leaks every 0.05 s.
+RunOutcome run_slides(const std::string& name, double t_end) {
   auto sim = testing::load_simulation<2>(
       name, {"numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4",
              "output.interval=1.0", "time.end=" + std::to_string(t_end)});
-  const auto initial = sim.spec().bodies[0].polygon;
-  const Vec<2> com0 = sim.bodies()[0].state.position;
-  const double low0 = lowest(initial);
-  SlideOutcome out;
+  const std::size_t nb = sim.bodies().size();
+  std::vector<std::vector<Vec<2>>> initial(nb);
+  std::vector<Vec<2>> com0(nb);
+  RunOutcome out;
+  out.slides.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) initial[b] = sim.spec().bodies[b].polygon, com0[b] = sim.bodies()[b].state.position;
   out.fluid_start = sim.particles().size() - sim.particles().fluid_begin;
   double next_check = 0.0;
   testing::run_until(sim, t_end, [&](const Simulation<2>& s) {
-    out.max_overlap = std::max(out.max_overlap, s.dem_stats()[0].max_overlap);
+    for (std::size_t b = 0; b < nb; ++b) {
+      auto& o = out.slides[b];
+      o.max_overlap = std::max(o.max_overlap, s.dem_stats()[b].max_overlap);
+      if (o.first_body_contact < 0.0 && s.dem_stats()[b].body_contacts > 0) o.first_body_contact = s.time();
+    }
     if (s.time() < next_check) return;
     next_check += 0.05;
     const auto& ps = s.particles();
-    const auto wedge = outline(s.bodies()[0], initial, com0);
+    std::vector<std::vector<Vec<2>>> wedges(nb);
+    for (std::size_t b = 0; b < nb; ++b) wedges[b] = outline(s.bodies()[b], initial[b], com0[b]);
     for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
       const Vec<2>& x = ps.x[i];
-      // The ramp is x + y = 1 for x < 1, the floor y = 0 beyond.
       const double behind = x.x() < 1.0 ? (1.0 - x.x() - x.y()) / std::sqrt(2.0) : -x.y();
       out.below_ramp += behind > 0.5 * kSpacing;
-      out.inside_slide += point_in_polygon(wedge, x, 0.0) && [&] {
-        double d = 1e9;
-        for (std::size_t k = 0, j = wedge.size() - 1; k < wedge.size(); j = k++) {
-          d = std::min(d, distance_to_segment(x, wedge[j], wedge[k]));
-        }
-        return d > 0.5 * kSpacing;
-      }();
+      for (std::size_t b = 0; b < nb; ++b) out.slides[b].inside_slide += deep_inside(wedges[b], x);
     }
   });
-  out.corner_drop = low0 - lowest(outline(sim.bodies()[0], initial, com0));
-  out.final_speed = sim.bodies()[0].state.velocity.norm();
+  for (std::size_t b = 0; b < nb; ++b) {
+    auto& o = out.slides[b];
+    o.corner_drop = lowest(initial[b]) - lowest(outline(sim.bodies()[b], initial[b], com0[b]));
+    o.final_speed = sim.bodies()[b].state.velocity.norm();
+    std::printf("%s at l0 = %.2f m, body '%s': lowest corner dropped %.4f m (now at y = %.4f m), final speed %.2e m/s, "
+                "deepest overlap %.2e m (%.3f l0), fluid inside the wedge %zu, first contact with another body %s\n",
+                name.c_str(), kSpacing, sim.bodies()[b].name.c_str(), o.corner_drop, lowest(initial[b]) - o.corner_drop,
+                o.final_speed, o.max_overlap, o.max_overlap / kSpacing, o.inside_slide,
+                o.first_body_contact < 0.0 ? "none" : (std::to_string(o.first_body_contact) + " s").c_str());
+  }
   out.fluid_end = sim.particles().size() - sim.particles().fluid_begin;
-  std::printf("%s at l0 = %.2f m: lowest corner dropped %.4f m, final speed %.2e m/s, deepest overlap %.2e m "
-              "(%.3f l0), fluid behind the ramp %zu, inside the wedge %zu, fluid particles %zu -> %zu\n",
-              name.c_str(), kSpacing, out.corner_drop, out.final_speed, out.max_overlap,
-              out.max_overlap / kSpacing, out.below_ramp, out.inside_slide, out.fluid_start, out.fluid_end);
+  std::printf("%s: fluid behind the ramp %zu, fluid particles %zu -> %zu\n", name.c_str(), out.below_ramp,
+              out.fluid_start, out.fluid_end);
   return out;
 }
 
-void expect_landed(const std::string& name, const SlideOutcome& o, double drop) {
+void expect_landed(const std::string& name, const RunOutcome& r, double drop) {
   const auto tol = [&](const char* key) { return testing::tolerance(name, key); };
+  const auto& o = r.slides[0];
   EXPECT_NEAR(o.corner_drop, drop, tol("corner_drop") * kSpacing);  // lowest corner on the floor
   EXPECT_LT(o.final_speed, tol("final_speed"));                     // stopped
   EXPECT_LT(o.max_overlap, tol("overlap") * kSpacing);              // never sinks into the ramp
-  EXPECT_EQ(o.below_ramp, 0u);
+  EXPECT_EQ(r.below_ramp, 0u);
   EXPECT_EQ(o.inside_slide, 0u);
-  EXPECT_EQ(o.fluid_start, o.fluid_end);
+  EXPECT_EQ(r.fluid_start, r.fluid_end);
 }
 
 // Times after the release at 0.2 s (the case's bodies[0].release_time).
 // Submerged: reaches the floor at about 1.2 s (drop 0.49 m), rocks on it and is at rest by 1.7 s.
-TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed("heinrich_submarine", run_heinrich("heinrich_submarine", 2.2), 0.49); }
+TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed("heinrich_submarine", run_slides("heinrich_submarine", 2.2), 0.49); }
 
 // Subaerial: enters the water at the surface and reaches the floor at about 0.52 s (drop 0.40 m);
 // its front corner strikes the floor first and the wedge bounces on it for some 0.5 s, so it is
 // judged at rest 1.3 s after the release (at 1.0 s it was still rocking at 1.4 cm/s in a run that
 // differed from another only by round-off; at rest from 1.03 s in that one).
-TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed("heinrich_subaerial", run_heinrich("heinrich_subaerial", 1.5), 0.40); }
+TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed("heinrich_subaerial", run_slides("heinrich_subaerial", 1.5), 0.40); }
+
+// Several slides at once: the rear wedge (mu 0.27) catches the front one (mu 0.5) on the ramp and
+// pushes it; neither passes into the other or into the ramp, no water into either, and the front
+// one ends on the floor at rest (1.8 s after the release). The rear one rides over it afterwards
+// and is still moving then (cases/two_slides/README.md): only its contacts and leaks are checked.
+TEST(TwoSlides, RearCatchesTheFrontWithoutPassingIntoIt) {
+  const auto r = run_slides("two_slides", 2.0);
+  const auto tol = [](const char* key) { return testing::tolerance("two_slides", key); };
+  const auto& front = r.slides[0];
+  const auto& rear = r.slides[1];
+  ASSERT_GE(rear.first_body_contact, 0.0);
+  EXPECT_LT(rear.first_body_contact, 0.9);  // on the ramp: the front one reaches the floor at about 0.97 s
+  EXPECT_EQ(front.first_body_contact, rear.first_body_contact);
+  EXPECT_NEAR(front.corner_drop, 0.24, tol("corner_drop") * kSpacing);
+  EXPECT_LT(front.final_speed, tol("final_speed"));
+  for (const auto& o : r.slides) {
+    EXPECT_LT(o.max_overlap, tol("overlap") * kSpacing);
+    EXPECT_EQ(o.inside_slide, 0u);
+  }
+  EXPECT_EQ(r.below_ramp, 0u);
+  EXPECT_EQ(r.fluid_start, r.fluid_end);
+}
 
 }  // namespace
 }  // namespace mpsdem

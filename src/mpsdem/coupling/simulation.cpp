@@ -203,6 +203,7 @@ void Simulation<D>::step_bodies(double dt) {
         loads_[b].contact_tangential.force += ft[b].force / n;
         loads_[b].contact_tangential.moment += ft[b].moment / n;
         dem_stats_[b].contacts = std::max(dem_stats_[b].contacts, st[b].contacts);
+        dem_stats_[b].body_contacts = std::max(dem_stats_[b].body_contacts, st[b].body_contacts);
         dem_stats_[b].max_overlap = std::max(dem_stats_[b].max_overlap, st[b].max_overlap);
       }
     }

@@ -177,6 +177,8 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
       const auto& sb = spheres_[h.b];
       stats[sb.body].max_overlap = std::max(stats[sb.body].max_overlap, h.overlap);
       ++stats[sb.body].contacts;
+      ++stats[sa.body].body_contacts;
+      ++stats[sb.body].body_contacts;
       const Vec<D> rb = h.at - bodies[sb.body].state.position;
       normal[sb.body].force -= f.normal;
       normal[sb.body].moment -= cross(rb, f.normal);

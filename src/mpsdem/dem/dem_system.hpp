@@ -47,8 +47,9 @@ struct DemSphere {
 
 // Per body, for one sub-step.
 struct DemStats {
-  std::size_t contacts = 0;  // active contact pairs
-  double max_overlap = 0.0;  // largest overlap [m]
+  std::size_t contacts = 0;       // active contact pairs
+  std::size_t body_contacts = 0;  // of those, pairs with another body's DEM particles
+  double max_overlap = 0.0;       // largest overlap [m]
 };
 
 template <int D>

@@ -99,6 +99,7 @@ std::vector<std::string> body_columns() {
   }
   c.push_back("contacts");
   c.push_back("max_overlap_m");
+  c.push_back("body_contacts");  // appended last, so that readers by column number keep working
   return c;
 }
 
@@ -128,6 +129,7 @@ std::vector<double> body_row(const RigidBody<D>& b, const BodyLoads<D>& l, const
   }
   r.push_back(static_cast<double>(s.contacts));
   r.push_back(s.max_overlap);
+  r.push_back(static_cast<double>(s.body_contacts));
   return r;
 }
 

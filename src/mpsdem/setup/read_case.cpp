@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <regex>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -510,10 +511,11 @@ void check_fluid_inside_walls(const CaseSpec<D>& c) {
 template <int D>
 void check_dem_materials(const CaseSpec<D>& c) {
   std::set<std::string> wall_mats, body_mats;
+  std::map<std::string, int> bodies_of;  // material -> number of bodies made of it
   for (const auto& w : c.walls)
     if (!w.material.empty()) wall_mats.insert(w.material);
   for (const auto& b : c.bodies)
-    if (!b.material.empty()) body_mats.insert(b.material);
+    if (!b.material.empty()) body_mats.insert(b.material), ++bodies_of[b.material];
   std::set<std::pair<std::string, std::string>> pairs;
   for (std::size_t k = 0; k < c.dem.contacts.size(); ++k) {
     const auto& cs = c.dem.contacts[k];
@@ -533,10 +535,11 @@ void check_dem_materials(const CaseSpec<D>& c) {
   for (const auto& bm : body_mats) {
     for (const auto& wm : wall_mats) need(bm, wm, "a body and a wall");
   }
-  if (c.bodies.size() > 1) {
-    for (const auto& b1 : body_mats)
-      for (const auto& b2 : body_mats) need(b1, b2, "two bodies");
-  }
+  // Two bodies of different materials, or two of the same one (a material of one body alone
+  // cannot touch itself).
+  for (const auto& b1 : body_mats)
+    for (const auto& b2 : body_mats)
+      if (b1 != b2 || bodies_of[b1] > 1) need(b1, b2, "two bodies");
 }
 
 }  // namespace
