@@ -42,6 +42,7 @@ HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt
 CONVERGENCE_SLIDE = (0.04, 0.02, 0.01, 0.005)
 CONVERGENCE_DAM_BREAK = (0.0073, 0.00365, 0.001825)  # L/20, L/40, L/80
 COLLISIONS = ((0.2, 1.0), (0.5, 1.0), (0.9, 1.0), (0.5, 2.0))  # (e, target over striker mass), as the C++ test
+SLIDE_ON_BLOCK = ["bodies[1].velocity=[0.5, 0.0]", "dem.contacts[1].friction=0.0", "time.end=0.15"]  # as the C++ test
 
 
 MIN_ORDER = 0.5  # below it the differences barely shrink: no extrapolation or GCI is quoted
@@ -385,14 +386,17 @@ def body_mass(path):
     return float(re.search(r"mass ([0-9.eE+-]+) kg", comments(path)[0]).group(1))
 
 
-def body_contact(collisions, stack, out):
-    """collisions: (e, mass ratio, run) of the head-on impacts; stack: the blocks stacked at rest."""
+def body_contact(collisions, stack, slide, out):
+    """collisions: (e, mass ratio, run) of the head-on impacts; stack: the blocks stacked at rest;
+    slide: the upper block launched along the lower one (SLIDE_ON_BLOCK)."""
     s = Section("Contact between two bodies (`cases/body_contact`)", collisions[0][2],
                 "A block at 1 m/s hitting a block at rest, no gravity: the velocities after the impact "
                 "against the analytic one-dimensional collision with the set e (targets: e within 3 %, each "
                 "velocity within 0.01 v0, momentum unchanged to 1e-9); two blocks stacked on the floor at "
-                "rest (`stack.toml`: speeds under 1e-4 m/s, each carrying what lies on it within 0.1 %).",
-                others=[r for _, _, r in collisions[1:]] + [stack])
+                "rest (`stack.toml`: speeds under 1e-4 m/s, each carrying what lies on it within 0.1 %); the "
+                "upper block launched at 0.5 m/s along the lower one on a frictionless floor (Coulomb: each "
+                "velocity within 1 % of the upper block's speed change).",
+                others=[r for _, _, r in collisions[1:]] + [stack, slide])
     a = ref("body_contact", "analytic_head_on_collision.csv")
     for e, ratio, run in collisions:
         k = int(np.nonzero((a["e"] == e) & (a["mass_ratio"] == ratio))[0][0])
@@ -419,6 +423,24 @@ def body_contact(collisions, stack, out):
         weight = -b["Fy_gravity_N"][-1]
         s.check(f"stack: contact force on the {name} block / its weight", f"{f / weight:.5f}", f"1 +- {tol_w:g}",
                 abs(f / weight - 1.0) < tol_w)
+
+    lo, up = slide.csv("bodies/lower.csv"), slide.csv("bodies/upper.csv")
+    import tomllib
+    with open(os.path.join(slide.dir, "case.toml"), "rb") as f:
+        case = tomllib.load(f)  # the run's copy, with the --set values applied
+    mu, g = case["dem"]["contacts"][0]["friction"], -case["physics"]["gravity"][1]
+    v0, t_check = case["bodies"][1]["velocity"][0], 0.04
+    m_l, m_u = (body_mass(os.path.join(slide.dir, "bodies", f"{n}.csv")) for n in ("lower", "upper"))
+    exact_u, exact_l = v0 - mu * g * t_check, mu * g * m_u / m_l * t_check
+    got_u, got_l = np.interp(t_check, up["time"], up["vx_m_s"]), np.interp(t_check, lo["time"], lo["vx_m_s"])
+    tol_c = tolerance("body_contact", "coulomb") * (v0 - exact_u)
+    s.check(f"sliding block: velocities at t = {t_check} s, upper / lower",
+            f"{got_u:.5f} / {got_l:.5f} m/s (Coulomb {exact_u:.5f} / {exact_l:.5f})", f"within {tol_c:.1e} m/s",
+            max(abs(got_u - exact_u), abs(got_l - exact_l)) < tol_c)
+    common = v0 * m_u / (m_u + m_l)
+    s.check("sliding block: velocities at the end", f"{up['vx_m_s'][-1]:.5f} / {lo['vx_m_s'][-1]:.5f} m/s "
+            f"(common {common:.5f})", f"within {tol_c:.1e} m/s",
+            max(abs(up["vx_m_s"][-1] - common), abs(lo["vx_m_s"][-1] - common)) < tol_c)
 
     def draw(ax):
         for e, ratio, run in collisions:
@@ -492,9 +514,8 @@ def two_slides(run, out, l0):
                 "Two wedges 0.24 m x 0.24 m, density 2000, under 1 m of water on the Heinrich ramp: the rear one "
                 "(mu = 0.27) catches the front one (mu = 0.5) and pushes it. No measured data: checked are the "
                 "contact between them on the ramp (before the front one lands), the overlaps (< 0.1 l0, with the "
-                "walls or with each other), no water inside either wedge or behind the ramp, and the front wedge "
-                "landed (lowest corner drop 0.24 m within one l0) and at rest at the end. The rear one rides over "
-                "the front one afterwards and is still moving at the end.")
+                "walls or with each other), no water inside either wedge or behind the ramp, the front wedge "
+                "landed (lowest corner drop 0.24 m within one l0), and both at rest at the end.")
     t_corner, t_overlap, t_speed = (tolerance("two_slides", k) for k in ("corner_drop", "overlap", "final_speed"))
     rows = {name: run.csv(f"bodies/{name}.csv") for name in ("front", "rear")}
     t_release = release_time(run.dir)
@@ -517,7 +538,8 @@ def two_slides(run, out, l0):
                     f"0.24 m +- {t_corner * l0:g}", abs(low[0] - low[-1] - 0.24) <= t_corner * l0)
             s.check("front: final speed", f"{speed:.2e} m/s", f"< {t_speed:g} m/s", speed < t_speed)
         else:
-            s.check("rear: lowest corner at the end, final speed", f"y = {low[-1]:.3f} m, {speed:.2f} m/s", "", None)
+            s.check("rear: lowest corner at the end", f"y = {low[-1]:.3f} m", "", None)
+            s.check("rear: final speed", f"{speed:.2e} m/s", f"< {t_speed:g} m/s", speed < t_speed)
 
     def draw(ax):
         for name in ("front", "rear"):
@@ -837,6 +859,7 @@ def main():
                                              [f"dem.contacts[0].restitution={e}", f"bodies[1].density={2000 * ratio:g}"],
                                              run_root)
     runs["stack"] = Run("stack", "body_contact/stack.toml", [], run_root)
+    runs["stack_slide"] = Run("stack_slide", "body_contact/stack.toml", SLIDE_ON_BLOCK, run_root)
     # Heinrich end times: the release (0.2 s, bodies[0].release_time) plus the slide.
     runs["sub_0.02"] = Run("sub_0.02", "heinrich_submarine/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
     runs["aer_0.02"] = Run("aer_0.02", "heinrich_subaerial/case.toml", HEINRICH_COARSE + ["time.end=1.7"], run_root)
@@ -890,7 +913,8 @@ def main():
         lambda: lobovsky(runs["lobovsky"], out),
         lambda: dry_incline([runs["dry_027"], runs["dry_036"]], out),
         lambda: restitution([runs[f"rest_{e}"] for e in (0.2, 0.5, 0.9)], out),
-        lambda: body_contact([(e, r, runs[f"collide_{e}_{r:g}"]) for e, r in COLLISIONS], runs["stack"], out),
+        lambda: body_contact([(e, r, runs[f"collide_{e}_{r:g}"]) for e, r in COLLISIONS], runs["stack"],
+                             runs["stack_slide"], out),
         lambda: flotation(runs["float_500"], out, 0.01),
         lambda: block_on_floor(runs["block_floor"], out),
         lambda: heinrich(runs["sub_0.02"], out, "submarine", 0.49, 0.27, 0.02),

@@ -159,5 +159,34 @@ TEST(StackedBlocks, StayAtRestEachCarryingWhatLiesOnIt) {
   EXPECT_NEAR(on_lower, lower_weight, testing::tolerance("body_contact", "carried_weight") * lower_weight);
 }
 
+// Body against body with friction: the upper block of the stack launched at v0 = 0.5 m/s slides on
+// the lower one, which rests on a frictionless floor. Coulomb: the upper slows at mu g, the lower
+// speeds up at mu g m_u / m_l, until both move at v0 m_u / (m_u + m_l) (0.0849 s here). The faces
+// of 2D polygon bodies are flat DEM panels, so this is as smooth as on a fixed wall.
+TEST(StackedBlocks, UpperSlidesOnTheLowerAtTheCoulombRate) {
+  auto sim = testing::load_simulation<2>(
+      "body_contact", {"bodies[1].velocity=[0.5, 0.0]", "dem.contacts[1].friction=0.0", "time.end=0.15"}, "stack.toml");
+  const double mu = sim.spec().dem.contacts[0].parameters.friction, g = -sim.spec().mps.gravity.y();
+  const double ml = sim.bodies()[0].mass, mu_mass = sim.bodies()[1].mass, v0 = 0.5;
+  double lower_at = 0.0, upper_at = 0.0, largest_rise = 0.0;
+  const double y_upper = sim.bodies()[1].state.position.y(), t_check = 0.04;
+  testing::run_until(sim, 0.15, [&](const Simulation<2>& s) {
+    if (std::abs(s.time() - t_check) < 1e-9) lower_at = s.bodies()[0].state.velocity.x(), upper_at = s.bodies()[1].state.velocity.x();
+    largest_rise = std::max(largest_rise, std::abs(s.bodies()[1].state.position.y() - y_upper));
+  });
+  const double upper_exact = v0 - mu * g * t_check, lower_exact = mu * g * mu_mass / ml * t_check;
+  const double common = v0 * mu_mass / (mu_mass + ml);
+  std::printf("block sliding on a block: at t = %.2f s upper %.5f m/s (Coulomb %.5f), lower %.5f m/s (%.5f); at the end "
+              "%.5f and %.5f (common %.5f); largest vertical excursion of the upper block %.2e m\n",
+              t_check, upper_at, upper_exact, lower_at, lower_exact, sim.bodies()[1].state.velocity.x(),
+              sim.bodies()[0].state.velocity.x(), common, largest_rise);
+  const double tol = testing::tolerance("body_contact", "coulomb") * (v0 - upper_exact);
+  EXPECT_NEAR(upper_at, upper_exact, tol);
+  EXPECT_NEAR(lower_at, lower_exact, tol);
+  EXPECT_NEAR(sim.bodies()[1].state.velocity.x(), common, tol);
+  EXPECT_NEAR(sim.bodies()[0].state.velocity.x(), common, tol);
+  EXPECT_LT(largest_rise, 1e-3 * sim.spec().mps.spacing);  // no riding over bumps
+}
+
 }  // namespace
 }  // namespace mpsdem

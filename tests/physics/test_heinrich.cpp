@@ -119,9 +119,8 @@ TEST(Heinrich, SubmarineCoarseLandsOnTheFloor) { expect_landed("heinrich_submari
 TEST(Heinrich, SubaerialCoarseLandsOnTheFloor) { expect_landed("heinrich_subaerial", run_slides("heinrich_subaerial", 1.5), 0.40); }
 
 // Several slides at once: the rear wedge (mu 0.27) catches the front one (mu 0.5) on the ramp and
-// pushes it; neither passes into the other or into the ramp, no water into either, and the front
-// one ends on the floor at rest (1.8 s after the release). The rear one rides over it afterwards
-// and is still moving then (cases/two_slides/README.md): only its contacts and leaks are checked.
+// pushes it; neither passes into the other or into the ramp, no water into either; the front one
+// ends on the floor and the rear one on the slope against it, both at rest (1.8 s after the release).
 TEST(TwoSlides, RearCatchesTheFrontWithoutPassingIntoIt) {
   const auto r = run_slides("two_slides", 2.0);
   const auto tol = [](const char* key) { return testing::tolerance("two_slides", key); };
@@ -131,8 +130,8 @@ TEST(TwoSlides, RearCatchesTheFrontWithoutPassingIntoIt) {
   EXPECT_LT(rear.first_body_contact, 0.9);  // on the ramp: the front one reaches the floor at about 0.97 s
   EXPECT_EQ(front.first_body_contact, rear.first_body_contact);
   EXPECT_NEAR(front.corner_drop, 0.24, tol("corner_drop") * kSpacing);
-  EXPECT_LT(front.final_speed, tol("final_speed"));
   for (const auto& o : r.slides) {
+    EXPECT_LT(o.final_speed, tol("final_speed"));
     EXPECT_LT(o.max_overlap, tol("overlap") * kSpacing);
     EXPECT_EQ(o.inside_slide, 0u);
   }

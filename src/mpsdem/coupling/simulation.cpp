@@ -49,6 +49,7 @@ Simulation<D>::Simulation(Scene<D> scene)
     for (const auto& sp : dem.spheres()) {
       if (sp.body != b) continue;
       for (const auto& pn : dem.panels()) {
+        if (pn.body == static_cast<std::int32_t>(b)) continue;  // its own faces
         if (dem.has_pair(sp.material, pn.material)) k_max = std::max(k_max, dem.parameters(sp.material, pn.material).stiffness);
       }
     }

@@ -34,6 +34,8 @@ namespace {
 std::uint64_t panel_key(std::uint32_t sphere, std::uint32_t surface) {
   return (std::uint64_t{sphere} << 32) | surface;
 }
+// Vertex ids in the low half: below the body panels' (0x40000000 + ...), above the walls'.
+constexpr std::uint32_t kVertexIds = 0x20000000u;
 std::uint64_t sphere_key(std::uint32_t a, std::uint32_t b) {
   return (std::uint64_t{std::min(a, b)} << 32) | 0x80000000u | std::max(a, b);
 }
@@ -42,12 +44,70 @@ std::uint64_t sphere_key(std::uint32_t a, std::uint32_t b) {
 template <int D>
 DemSystem<D>::DemSystem(double radius, std::vector<DemPanel<D>> panels, std::vector<DemSphere<D>> spheres,
                         std::map<std::pair<int, int>, ContactParameters> pairs,
-                        std::vector<std::string> materials)
+                        std::vector<std::string> materials, std::vector<std::vector<Vec<D>>> vertices)
     : radius_(radius),
       panels_(std::move(panels)),
       spheres_(std::move(spheres)),
       pairs_(std::move(pairs)),
-      materials_(std::move(materials)) {}
+      materials_(std::move(materials)),
+      vertices_(std::move(vertices)) {
+  for (const auto& p : panels_) {
+    if (p.body < 0) continue;
+    if (faced_.size() <= static_cast<std::size_t>(p.body)) {
+      faced_.resize(p.body + 1, 0);
+      body_material_.resize(p.body + 1, -1);
+    }
+    faced_[p.body] = 1;
+    body_material_[p.body] = p.material;
+  }
+  vertices_.resize(faced_.size());
+}
+
+template <int D>
+bool DemSystem<D>::inside_outline(std::size_t b, const std::vector<RigidBody<D>>& bodies, const Vec<D>& x) const {
+  if constexpr (D == 2) {
+    const auto& v = vertices_[b];
+    if (v.size() < 3) return true;
+    const Vec<2> p = bodies[b].rotation().transpose() * Vec<2>(x - bodies[b].state.position);
+    int sign = 0;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const double c = cross(Vec<2>(v[(k + 1) % v.size()] - v[k]), Vec<2>(p - v[k]));
+      const int sk = c > 0.0 ? 1 : (c < 0.0 ? -1 : 0);
+      if (sk == 0) continue;
+      if (sign == 0) sign = sk;
+      if (sk != sign) return false;
+    }
+    return true;
+  } else {
+    return true;  // 3D bodies carry no face panels
+  }
+}
+
+template <int D>
+bool DemSystem<D>::meets_body(const DemSphere<D>& s, std::uint32_t body, int material) const {
+  return body != s.body && (s.body < body || s.corner) && has_pair(s.material, material);
+}
+
+template <int D>
+DemPanel<D> DemSystem<D>::placed(const DemPanel<D>& pn, const ParticleSet<D>& ps,
+                                 const std::vector<RigidBody<D>>& bodies, Vec<D>& centre) const {
+  if (pn.body < 0) {
+    centre = ps.x[pn.particle];
+    return pn;
+  }
+  const auto& b = bodies[pn.body];
+  const Mat<D> r = b.rotation();
+  DemPanel<D> out = pn;
+  out.normal = r * pn.normal;
+  centre = b.state.position + r * pn.local;
+  return out;
+}
+
+template <int D>
+bool DemSystem<D>::meets(const DemSphere<D>& s, const DemPanel<D>& k) const {
+  if (k.body < 0) return has_pair(s.material, k.material);
+  return meets_body(s, static_cast<std::uint32_t>(k.body), k.material);
+}
 
 template <int D>
 const ContactParameters& DemSystem<D>::parameters(int a, int b) const {
@@ -62,6 +122,7 @@ template <int D>
 void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody<D>>& bodies, double reach) {
   sphere_panel_.clear();
   sphere_sphere_.clear();
+  sphere_vertex_.clear();
   if (spheres_.empty()) return;
   double max_half = 0.0;
   for (const auto& p : panels_) max_half = std::max({max_half, p.lo.cwiseAbs().maxCoeff(), p.hi.cwiseAbs().maxCoeff()});
@@ -70,7 +131,12 @@ void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody
   const double r_sphere = contact + 2.0 * reach;
   const double cell = std::max(r_panel, r_sphere);
   PointGrid<D> grid(cell);
-  for (std::size_t k = 0; k < panels_.size(); ++k) grid.insert(ps.x[panels_[k].particle], k);
+  for (std::size_t k = 0; k < panels_.size(); ++k) {
+    Vec<D> centre;
+    placed(panels_[k], ps, bodies, centre);
+    grid.insert(centre, k);
+  }
+  auto faced = [&](std::uint32_t b) { return b < faced_.size() && faced_[b]; };
   PointGrid<D> sgrid(cell);
   std::vector<Vec<D>> sx(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) {
@@ -80,12 +146,12 @@ void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody
   }
   for (std::size_t s = 0; s < spheres_.size(); ++s) {
     grid.for_each_within(sx[s], r_panel, [&](std::size_t k, double) {
-      if (has_pair(spheres_[s].material, panels_[k].material)) {
+      if (meets(spheres_[s], panels_[k])) {
         sphere_panel_.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(k));
       }
     });
     sgrid.for_each_within(sx[s], r_sphere, [&](std::size_t t, double) {
-      if (t > s && spheres_[t].body != spheres_[s].body &&
+      if (t > s && spheres_[t].body != spheres_[s].body && !(faced(spheres_[s].body) && faced(spheres_[t].body)) &&
           has_pair(spheres_[s].material, spheres_[t].material)) {
         sphere_sphere_.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t));
       }
@@ -93,6 +159,18 @@ void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody
   }
   std::sort(sphere_panel_.begin(), sphere_panel_.end());
   std::sort(sphere_sphere_.begin(), sphere_sphere_.end());
+  for (std::size_t s = 0; s < spheres_.size(); ++s) {
+    for (std::size_t b = 0; b < vertices_.size(); ++b) {
+      if (vertices_[b].empty() || !meets_body(spheres_[s], static_cast<std::uint32_t>(b), body_material_[b])) continue;
+      const auto& body = bodies[b];
+      for (std::size_t v = 0; v < vertices_[b].size(); ++v) {
+        const Vec<D> x = body.state.position + body.rotation() * vertices_[b][v];
+        if ((x - sx[s]).norm() < spheres_[s].radius + 2.0 * reach) {
+          sphere_vertex_.push_back({static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(v)});
+        }
+      }
+    }
+  }
 }
 
 template <int D>
@@ -102,12 +180,14 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
   stats.assign(bodies.size(), DemStats{});
   normal.assign(bodies.size(), Wrench<D>{});
   tangential.assign(bodies.size(), Wrench<D>{});
+  enum class With { Panel, Vertex, Sphere };
   struct Hit {
-    std::uint32_t a, b;  // sphere, panel or sphere
-    bool panel;
+    std::uint32_t a, b;  // sphere; panel, vertex id (body, index) or sphere
+    With with;
     double overlap;
     Vec<D> n;     // from b to a
-    Vec<D> at;    // contact point (the sphere centre for panels, the midpoint for two spheres)
+    Vec<D> at;    // contact point (the sphere centre for panels and vertices, the midpoint for two spheres)
+    std::int32_t other = -1;  // the other body, -1 for a fixed wall
   };
   std::vector<Hit> hits;
   std::vector<int> active(bodies.size(), 0);
@@ -120,22 +200,67 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
   }
   // Pass 1: geometry of the contacts, and the count per body (for restitution-based damping).
   for (const auto& [s, k] : sphere_panel_) {
-    const auto& pn = panels_[k];
+    Vec<D> centre;
+    const DemPanel<D> pn = placed(panels_[k], ps, bodies, centre);
     double along = 0.0;
-    if (!on_panel(pn, Vec<D>(sx[s] - ps.x[pn.particle]), along)) continue;
+    if (!on_panel(pn, Vec<D>(sx[s] - centre), along)) continue;
     const Vec<D>& n = pn.normal;
     const double contact = spheres_[s].radius + radius_;
     const double overlap = contact - along;
     if (overlap <= 0.0 || along < -contact) continue;  // apart, or through the wall
-    hits.push_back({s, k, true, overlap, n, sx[s]});
-    ++active[spheres_[s].body];
+    // Behind a body's face line, the centre must be inside that body: next to an acute corner a
+    // point just outside one face lies behind the other's line, and would be pushed out through
+    // the far side.
+    if (pn.body >= 0 && along < radius_ && !inside_outline(static_cast<std::size_t>(pn.body), bodies, sx[s])) continue;
+    hits.push_back({s, k, With::Panel, overlap, n, sx[s], pn.body});
+  }
+  // A sphere inside another body's corner is behind both faces there: of its face contacts with
+  // one body only the shallowest is the penetration of the convex outline (the others would push
+  // it out through the far face, by up to a spacing at once).
+  std::vector<std::pair<std::uint32_t, std::int32_t>> on_faces;  // (sphere, body) with a face contact
+  {
+    std::vector<Hit> kept;
+    kept.reserve(hits.size());
+    for (const auto& h : hits) {
+      if (h.other < 0) {
+        kept.push_back(h);
+        continue;
+      }
+      auto same = std::find_if(kept.begin(), kept.end(), [&](const Hit& o) { return o.a == h.a && o.other == h.other; });
+      if (same == kept.end()) {
+        kept.push_back(h);
+      } else if (h.overlap < same->overlap) {
+        *same = h;
+      }
+    }
+    hits.swap(kept);
+  }
+  for (const auto& h : hits) {
+    ++active[spheres_[h.a].body];
+    if (h.other >= 0) {
+      ++active[h.other];
+      on_faces.emplace_back(h.a, h.other);
+    }
+  }
+  std::sort(on_faces.begin(), on_faces.end());
+  for (const auto& vp : sphere_vertex_) {
+    if (std::binary_search(on_faces.begin(), on_faces.end(), std::pair{vp.sphere, static_cast<std::int32_t>(vp.body)})) continue;
+    const auto& body = bodies[vp.body];
+    const Vec<D> d = sx[vp.sphere] - (body.state.position + rot[vp.body] * vertices_[vp.body][vp.vertex]);
+    const double dist = d.norm();
+    const double overlap = spheres_[vp.sphere].radius - dist;
+    if (overlap <= 0.0 || dist == 0.0) continue;
+    hits.push_back({vp.sphere, vp.body * 4096 + vp.vertex, With::Vertex, overlap, d / dist, sx[vp.sphere],
+                    static_cast<std::int32_t>(vp.body)});
+    ++active[spheres_[vp.sphere].body];
+    ++active[vp.body];
   }
   for (const auto& [s, t] : sphere_sphere_) {
     const Vec<D> d = sx[s] - sx[t];
     const double dist = d.norm();
     const double overlap = spheres_[s].radius + spheres_[t].radius - dist;
     if (overlap <= 0.0 || dist == 0.0) continue;
-    hits.push_back({s, t, false, overlap, d / dist, 0.5 * (sx[s] + sx[t])});
+    hits.push_back({s, t, With::Sphere, overlap, d / dist, 0.5 * (sx[s] + sx[t]), static_cast<std::int32_t>(spheres_[t].body)});
     ++active[spheres_[s].body];
     ++active[spheres_[t].body];
   }
@@ -148,20 +273,29 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
     const Vec<D> ra = sx[h.a] - body_a.state.position;
     Vec<D> v = body_a.point_velocity(ra);
     std::uint64_t key;
-    const ContactParameters* cp;
-    double m_eff;
-    if (h.panel) {
-      key = panel_key(h.a, panels_[h.b].surface);
-      cp = &parameters(sa.material, panels_[h.b].material);
-      m_eff = body_a.mass / active[sa.body];
-    } else {
-      const auto& sb = spheres_[h.b];
-      const auto& body_b = bodies[sb.body];
-      v -= body_b.point_velocity(sx[h.b] - body_b.state.position);
-      key = sphere_key(h.a, h.b);
-      cp = &parameters(sa.material, sb.material);
+    int other_material;
+    switch (h.with) {
+      case With::Panel:
+        key = panel_key(h.a, panels_[h.b].surface);
+        other_material = panels_[h.b].material;
+        break;
+      case With::Vertex:
+        key = panel_key(h.a, kVertexIds + h.b);
+        other_material = body_material_[h.other];
+        break;
+      default:
+        key = sphere_key(h.a, h.b);
+        other_material = spheres_[h.b].material;
+    }
+    const ContactParameters* cp = &parameters(sa.material, other_material);
+    double m_eff = body_a.mass / active[sa.body];
+    if (h.other >= 0) {
+      const auto& body_b = bodies[h.other];
+      // The other body's material point: the sphere's centre for a panel or vertex, its own sphere's.
+      const Vec<D> at_b = h.with == With::Sphere ? sx[h.b] : h.at;
+      v -= body_b.point_velocity(Vec<D>(at_b - body_b.state.position));
       m_eff = body_a.mass * body_b.mass / (body_a.mass + body_b.mass) /
-              std::max(1, std::min(active[sa.body], active[sb.body]));
+              std::max(1, std::min(active[sa.body], active[h.other]));
     }
     Vec<D> xi = Vec<D>::Zero();
     if (auto it = history_.find(key); it != history_.end()) xi = it->second;
@@ -173,17 +307,17 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
     normal[sa.body].moment += cross(Vec<D>(h.at - body_a.state.position), f.normal);
     tangential[sa.body].force += f.tangential;
     tangential[sa.body].moment += cross(Vec<D>(h.at - body_a.state.position), f.tangential);
-    if (!h.panel) {
-      const auto& sb = spheres_[h.b];
-      stats[sb.body].max_overlap = std::max(stats[sb.body].max_overlap, h.overlap);
-      ++stats[sb.body].contacts;
+    if (h.other >= 0) {
+      const auto ob = static_cast<std::size_t>(h.other);
+      stats[ob].max_overlap = std::max(stats[ob].max_overlap, h.overlap);
+      ++stats[ob].contacts;
       ++stats[sa.body].body_contacts;
-      ++stats[sb.body].body_contacts;
-      const Vec<D> rb = h.at - bodies[sb.body].state.position;
-      normal[sb.body].force -= f.normal;
-      normal[sb.body].moment -= cross(rb, f.normal);
-      tangential[sb.body].force -= f.tangential;
-      tangential[sb.body].moment -= cross(rb, f.tangential);
+      ++stats[ob].body_contacts;
+      const Vec<D> rb = h.at - bodies[ob].state.position;
+      normal[ob].force -= f.normal;
+      normal[ob].moment -= cross(rb, f.normal);
+      tangential[ob].force -= f.tangential;
+      tangential[ob].moment -= cross(rb, f.tangential);
     }
   }
   history_.swap(next);  // pairs that separated are forgotten
@@ -200,6 +334,7 @@ std::vector<Vec<D>> DemSystem<D>::initial_separation(const ParticleSet<D>& ps,
   prepare(ps, bodies, 0.0);
   for (const auto& [s, k] : sphere_panel_) {
     const auto& pn = panels_[k];
+    if (pn.body >= 0) continue;  // fixed walls only: bodies drawn overlapping each other stay as drawn
     const double contact = spheres_[s].radius + radius_;
     const auto& body = bodies[spheres_[s].body];
     const Vec<D> x = body.state.position + body.rotation() * spheres_[s].local;

@@ -5,6 +5,13 @@
 // - on a fixed wall: flat panels (the wall particle, its normal and its share of the wall's
 //   length) at the particle's radius r in front of it, so that a body slides on a smooth surface
 //   instead of over a row of bumps. A sphere of radius a touches a panel at a + r from its particle.
+// - on a 2D polygon body, as well: panels on its faces, moving with it, so that one body slides
+//   along another's face as on a wall, and its vertices: a sphere beyond the ends of the faces it
+//   is near touches the vertex (distance r from it), so that a sphere coming round a corner meets a
+//   rounded edge instead of entering a face's contact band sideways with a deep overlap at once.
+//   Between two such bodies A < B, A's spheres meet B's panels and vertices and only B's corner
+//   spheres meet A's (each face-to-face contact counted once, and a corner of either meets the
+//   other's face); they have no sphere-sphere pairs.
 // The tangential spring of each contact pair is kept across sub-steps and reset on separation.
 #include <cstdint>
 #include <map>
@@ -25,7 +32,9 @@ namespace mpsdem {
 // corner panel.
 template <int D>
 struct DemPanel {
-  std::uint32_t particle;  // index in the ParticleSet (the panel's centre)
+  std::uint32_t particle;  // index in the ParticleSet (a fixed wall's panel centre)
+  std::int32_t body = -1;  // >= 0: a body's panel, its centre `local` and its normal in the body frame
+  Vec<D> local = Vec<D>::Zero();  // [m] from the body's centre of mass
   int material;
   std::uint32_t surface;   // panels on one flat part of a wall share an id: the pair history
                            // survives sliding from panel to panel
@@ -43,6 +52,7 @@ struct DemSphere {
   Vec<D> local;        // centre in the body frame, relative to the centre of mass [m]
   double radius;       // [m]
   int material;
+  bool corner = false; // a corner sphere (build_scene): it also meets the faces of bodies of lower index
 };
 
 // Per body, for one sub-step.
@@ -56,8 +66,11 @@ template <int D>
 class DemSystem {
  public:
   DemSystem() = default;
+  // vertices: per body, the corners of its faced outline in the body frame (none for bodies
+  // without face panels).
   DemSystem(double radius, std::vector<DemPanel<D>> panels, std::vector<DemSphere<D>> spheres,
-            std::map<std::pair<int, int>, ContactParameters> pairs, std::vector<std::string> materials);
+            std::map<std::pair<int, int>, ContactParameters> pairs, std::vector<std::string> materials,
+            std::vector<std::vector<Vec<D>>> vertices = {});
 
   bool empty() const { return spheres_.empty(); }
   double radius() const { return radius_; }
@@ -93,6 +106,21 @@ class DemSystem {
   // Candidates: (sphere, panel) and (sphere, sphere) index pairs.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sphere_panel_, sphere_sphere_;
   bool on_panel(const DemPanel<D>& pn, const Vec<D>& offset, double& along) const;
+  // A panel at the bodies' current poses: world centre and, in `pn.normal`, world normal.
+  DemPanel<D> placed(const DemPanel<D>& pn, const ParticleSet<D>& ps, const std::vector<RigidBody<D>>& bodies,
+                     Vec<D>& centre) const;
+  // Whether sphere s may touch panel k (a body's own panels never; see the header comment).
+  bool meets(const DemSphere<D>& s, const DemPanel<D>& k) const;
+  std::vector<char> faced_;  // per body: has panels (and so no sphere-sphere pairs with another such)
+  std::vector<std::vector<Vec<D>>> vertices_;  // per body, body frame
+  std::vector<int> body_material_;             // per faced body: its panels' material
+  struct VertexPair {
+    std::uint32_t sphere, body, vertex;
+  };
+  std::vector<VertexPair> sphere_vertex_;  // candidates, as sphere_panel_
+  bool meets_body(const DemSphere<D>& s, std::uint32_t body, int material) const;
+  // Whether x (world) lies inside body b's convex outline (its vertices_).
+  bool inside_outline(std::size_t b, const std::vector<RigidBody<D>>& bodies, const Vec<D>& x) const;
   std::unordered_map<std::uint64_t, Vec<D>> history_;
 };
 

@@ -90,6 +90,9 @@ void check_case_size(const CaseSpec<D>& spec) {
 
 namespace {
 
+// History ids of body faces' DEM panels start here, above every fixed wall's (wall * 4096 + part).
+constexpr std::uint32_t kBodySurfaces = 0x40000000u;
+
 template <int D>
 bool region_contains(const FluidRegionSpec<D>& r, const Vec<D>& p, double tol) {
   if constexpr (D == 2) {
@@ -147,8 +150,13 @@ bool carries_dem(const SolidPoint<D>& p, const std::vector<int>& chosen, int seg
 
 // The DEM panels of a wall-layer point (see DemPanel): one on a flat part of the wall, one per
 // flat part meeting at a corner, each reaching only to the corner. `surface` is the flat part.
+// to_vertex (a body's convex outline, 2D): a corner point's panels reach from the vertex to half a
+// spacing beyond the point's projection, so each face is covered exactly up to its ends, where
+// the body's vertices take over (DemSystem; half panels left the last half spacing of one end of
+// each face bare, which turned two blocks meeting face to face).
 template <int D>
-std::vector<DemPanel<D>> wall_panels(const WallSpec<D>& w, const SolidPoint<D>& p, double l0) {
+std::vector<DemPanel<D>> wall_panels(const WallSpec<D>& w, const SolidPoint<D>& p, double l0,
+                                     bool to_vertex = false) {
   std::vector<DemPanel<D>> out;
   auto extent = [](double sigma, double h, bool whole) {
     if (whole) return std::pair<double, double>{-0.5 * h, 0.5 * h};
@@ -184,11 +192,16 @@ std::vector<DemPanel<D>> wall_panels(const WallSpec<D>& w, const SolidPoint<D>& 
       }
       // A corner: the start of segment p.segment and the end of the one before.
       const int s_out = p.segment, s_in = (p.segment + ns - 1) % ns;
+      const Vec<2> vertex = w.points[p.segment];
+      auto vertex_extent = [&](const Vec<2>& normal, double hh) {
+        const double c = (vertex - p.x).dot(Vec<2>(normal.y(), -normal.x()));  // the vertex's tangent coordinate
+        return c < 0.0 ? std::pair<double, double>{c, 0.5 * hh} : std::pair<double, double>{-0.5 * hh, c};
+      };
       seg(s_out, dir, n, h);
-      auto [lo, hi] = extent(Vec<2>(n.y(), -n.x()).dot(dir), h, false);
+      auto [lo, hi] = to_vertex ? vertex_extent(n, h) : extent(Vec<2>(n.y(), -n.x()).dot(dir), h, false);
       add(s_out, lo, hi, n);
       seg(s_in, dir, n, h);
-      std::tie(lo, hi) = extent(Vec<2>(n.y(), -n.x()).dot(Vec<2>(-dir)), h, false);
+      std::tie(lo, hi) = to_vertex ? vertex_extent(n, h) : extent(Vec<2>(n.y(), -n.x()).dot(Vec<2>(-dir)), h, false);
       add(s_in, lo, hi, n);
       return out;
     }
@@ -346,6 +359,7 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
   };
   std::vector<DemPanel<D>> panels;
   std::vector<DemSphere<D>> spheres;
+  std::vector<std::vector<Vec<D>>> vertices(spec.bodies.size());  // of faced bodies, body frame
 
   // Fixed walls: all in one group, so touching walls share particles instead of doubling them.
   std::vector<SolidPoint<D>> solid;
@@ -406,6 +420,11 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     const auto body_pts = append_solid(ps, std::move(pts), l0, static_cast<std::int32_t>(b));
     body.end = ps.size();
     body.local_panel = body_panels(bs, body_pts);
+    if constexpr (D == 2) {
+      if (!bs.material.empty() && bs.shape == BodySpec<D>::Shape::Polygon) {
+        for (const auto& v : bs.polygon) vertices[b].push_back(v - body.state.position);
+      }
+    }
     for (std::size_t k = 0; k < body_pts.size(); ++k) {
       body.local_x.push_back(body_pts[k].x - body.state.position);
       body.local_normal.push_back(ps.normal[body.begin + k]);
@@ -413,6 +432,24 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
         ps.dem[body.begin + k] = 1;
         spheres.push_back({static_cast<std::uint32_t>(b), body.local_x.back(), spec.dem.radius * l0,
                            material_id(bs.material)});
+        // A 2D polygon body's faces are panels too, for other bodies to slide along (dem_system.hpp).
+        if constexpr (D == 2) {
+          if (bs.shape == BodySpec<D>::Shape::Polygon) {
+            WallSpec<2> outline;
+            outline.type = WallSpec<2>::Type::Polyline;
+            outline.points = bs.polygon;
+            outline.closed = true;
+            outline.fluid_left = polygon_area(bs.polygon) < 0.0;  // as polyline_points was called above
+            for (auto pn : wall_panels(outline, body_pts[k], l0, /*to_vertex=*/true)) {
+              pn.particle = static_cast<std::uint32_t>(body.begin + k);
+              pn.body = static_cast<std::int32_t>(b);
+              pn.local = body.local_x.back();
+              pn.material = material_id(bs.material);
+              pn.surface = kBodySurfaces + static_cast<std::uint32_t>(b * 4096) + pn.surface;
+              panels.push_back(pn);
+            }
+          }
+        }
       }
     }
     // Corners: the wall particle nearest a corner sits r / sin(half angle) inside it, so a sharp
@@ -439,7 +476,7 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
           const double rc = std::min(r, 0.1 * l0 / (1.0 / s_half - 1.0));
           const Vec<2> centre = bs.polygon[v] - (rc / s_half) * bisector;
           spheres.push_back({static_cast<std::uint32_t>(b), Vec<2>(centre - body.state.position), rc,
-                             material_id(bs.material)});
+                             material_id(bs.material), true});
         }
       }
     }
@@ -450,7 +487,7 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
   std::map<std::pair<int, int>, ContactParameters> pairs;
   for (const auto& c : spec.dem.contacts) pairs[std::minmax(material_id(c.a), material_id(c.b))] = c.parameters;
   scene.dem = DemSystem<D>(spec.dem.radius * l0, std::move(panels), std::move(spheres), std::move(pairs),
-                           materials);
+                           materials, std::move(vertices));
 
   // Place bodies at the contact distance: a body drawn touching (or overlapping) a wall is moved
   // out along the wall's normal, so it starts neither with a spring kick nor with a fall
