@@ -347,6 +347,7 @@ std::vector<Vec<D>> DemSystem<D>::initial_separation(const ParticleSet<D>& ps,
   }
   sphere_panel_.clear();
   sphere_sphere_.clear();
+  sphere_vertex_.clear();
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (deepest[b] > 0.0 && nsum[b].norm() > 0.0) {
       const Vec<D> n = nsum[b].normalized();
