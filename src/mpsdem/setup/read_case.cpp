@@ -1,8 +1,8 @@
 #include "mpsdem/setup/read_case.hpp"
 
 #include <filesystem>
-#include <regex>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 
