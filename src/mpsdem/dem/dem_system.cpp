@@ -218,7 +218,7 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
   // one body only the shallowest is the penetration of the convex outline (the others would push
   // it out through the far face, by up to a spacing at once).
   std::vector<std::pair<std::uint32_t, std::int32_t>> on_faces;  // (sphere, body) with a face contact
-  {
+  if (std::any_of(hits.begin(), hits.end(), [](const Hit& h) { return h.other >= 0; })) {
     std::vector<Hit> kept;
     kept.reserve(hits.size());
     for (const auto& h : hits) {
