@@ -24,12 +24,12 @@
 
 namespace mpsdem {
 
-// A flat piece of fixed wall taking part in contact: centred on a wall particle, with the normal
-// of the flat part it lies on and its extent along that part, [lo, hi) on each tangent axis
-// (tangent axes follow from the normal alone: see panel_coordinates). A particle at a corner of
-// the wall carries one panel per flat part meeting there, each reaching only to the corner, so a
-// sphere in a corner touches both faces and a sphere sliding along one face never meets a tilted
-// corner panel.
+// A flat piece of fixed wall (or of a 2D body's face) taking part in contact: centred on a wall
+// particle, with the normal of the flat part it lies on and its extent along that part, [lo, hi)
+// on each tangent axis (tangent axes follow from the normal alone: see panel_coordinates). A
+// particle at a corner of the wall carries one panel per flat part meeting there, each reaching
+// only to the corner, so a sphere in a corner touches both faces and a sphere sliding along one
+// face never meets a tilted corner panel (a body's corner panels reach to its vertex instead).
 template <int D>
 struct DemPanel {
   std::uint32_t particle;  // index in the ParticleSet (a fixed wall's panel centre)
