@@ -53,14 +53,10 @@ DemSystem<D>::DemSystem(double radius, std::vector<DemPanel<D>> panels, std::vec
       vertices_(std::move(vertices)) {
   for (const auto& p : panels_) {
     if (p.body < 0) continue;
-    if (faced_.size() <= static_cast<std::size_t>(p.body)) {
-      faced_.resize(p.body + 1, 0);
-      body_material_.resize(p.body + 1, -1);
-    }
-    faced_[p.body] = 1;
+    if (body_material_.size() <= static_cast<std::size_t>(p.body)) body_material_.resize(p.body + 1, -1);
     body_material_[p.body] = p.material;
   }
-  vertices_.resize(faced_.size());
+  vertices_.resize(body_material_.size());
 }
 
 template <int D>
@@ -90,16 +86,16 @@ bool DemSystem<D>::meets_body(const DemSphere<D>& s, std::uint32_t body, int mat
 
 template <int D>
 DemPanel<D> DemSystem<D>::placed(const DemPanel<D>& pn, const ParticleSet<D>& ps,
-                                 const std::vector<RigidBody<D>>& bodies, Vec<D>& centre) const {
+                                 const std::vector<RigidBody<D>>& bodies, const std::vector<Mat<D>>& rot,
+                                 Vec<D>& centre) const {
   if (pn.body < 0) {
     centre = ps.x[pn.particle];
     return pn;
   }
-  const auto& b = bodies[pn.body];
-  const Mat<D> r = b.rotation();
+  const Mat<D>& r = rot[pn.body];
   DemPanel<D> out = pn;
   out.normal = r * pn.normal;
-  centre = b.state.position + r * pn.local;
+  centre = bodies[pn.body].state.position + r * pn.local;
   return out;
 }
 
@@ -130,13 +126,15 @@ void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody
   const double r_panel = std::sqrt(contact * contact + max_half * max_half) + reach;
   const double r_sphere = contact + 2.0 * reach;
   const double cell = std::max(r_panel, r_sphere);
+  std::vector<Mat<D>> rot(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b) rot[b] = bodies[b].rotation();
   PointGrid<D> grid(cell);
   for (std::size_t k = 0; k < panels_.size(); ++k) {
     Vec<D> centre;
-    placed(panels_[k], ps, bodies, centre);
+    placed(panels_[k], ps, bodies, rot, centre);
     grid.insert(centre, k);
   }
-  auto faced = [&](std::uint32_t b) { return b < faced_.size() && faced_[b]; };
+  auto faced = [&](std::uint32_t b) { return b < body_material_.size() && body_material_[b] >= 0; };
   PointGrid<D> sgrid(cell);
   std::vector<Vec<D>> sx(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) {
@@ -164,7 +162,7 @@ void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody
       if (vertices_[b].empty() || !meets_body(spheres_[s], static_cast<std::uint32_t>(b), body_material_[b])) continue;
       const auto& body = bodies[b];
       for (std::size_t v = 0; v < vertices_[b].size(); ++v) {
-        const Vec<D> x = body.state.position + body.rotation() * vertices_[b][v];
+        const Vec<D> x = body.state.position + rot[b] * vertices_[b][v];
         if ((x - sx[s]).norm() < spheres_[s].radius + 2.0 * reach) {
           sphere_vertex_.push_back({static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(v)});
         }
@@ -201,7 +199,7 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
   // Pass 1: geometry of the contacts, and the count per body (for restitution-based damping).
   for (const auto& [s, k] : sphere_panel_) {
     Vec<D> centre;
-    const DemPanel<D> pn = placed(panels_[k], ps, bodies, centre);
+    const DemPanel<D> pn = placed(panels_[k], ps, bodies, rot, centre);
     double along = 0.0;
     if (!on_panel(pn, Vec<D>(sx[s] - centre), along)) continue;
     const Vec<D>& n = pn.normal;

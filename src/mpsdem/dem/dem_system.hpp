@@ -107,13 +107,15 @@ class DemSystem {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sphere_panel_, sphere_sphere_;
   bool on_panel(const DemPanel<D>& pn, const Vec<D>& offset, double& along) const;
   // A panel at the bodies' current poses: world centre and, in `pn.normal`, world normal.
+  // rot: the bodies' rotation matrices at those poses.
   DemPanel<D> placed(const DemPanel<D>& pn, const ParticleSet<D>& ps, const std::vector<RigidBody<D>>& bodies,
-                     Vec<D>& centre) const;
+                     const std::vector<Mat<D>>& rot, Vec<D>& centre) const;
   // Whether sphere s may touch panel k (a body's own panels never; see the header comment).
   bool meets(const DemSphere<D>& s, const DemPanel<D>& k) const;
-  std::vector<char> faced_;  // per body: has panels (and so no sphere-sphere pairs with another such)
   std::vector<std::vector<Vec<D>>> vertices_;  // per body, body frame
-  std::vector<int> body_material_;             // per faced body: its panels' material
+  // Per body: its face panels' material, -1 for a body without face panels (one with them has
+  // no sphere-sphere pairs with another such).
+  std::vector<int> body_material_;
   struct VertexPair {
     std::uint32_t sphere, body, vertex;
   };

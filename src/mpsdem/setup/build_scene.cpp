@@ -420,9 +420,16 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     const auto body_pts = append_solid(ps, std::move(pts), l0, static_cast<std::int32_t>(b));
     body.end = ps.size();
     body.local_panel = body_panels(bs, body_pts);
+    // A 2D polygon body's faces are panels too, for other bodies to slide along (dem_system.hpp):
+    // those wall_panels gives its outline as a closed polyline, and its vertices.
+    WallSpec<D> outline;
     if constexpr (D == 2) {
       if (!bs.material.empty() && bs.shape == BodySpec<D>::Shape::Polygon) {
         for (const auto& v : bs.polygon) vertices[b].push_back(v - body.state.position);
+        outline.type = WallSpec<2>::Type::Polyline;
+        outline.points = bs.polygon;
+        outline.closed = true;
+        outline.fluid_left = polygon_area(bs.polygon) < 0.0;  // as polyline_points was called above
       }
     }
     for (std::size_t k = 0; k < body_pts.size(); ++k) {
@@ -432,14 +439,8 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
         ps.dem[body.begin + k] = 1;
         spheres.push_back({static_cast<std::uint32_t>(b), body.local_x.back(), spec.dem.radius * l0,
                            material_id(bs.material)});
-        // A 2D polygon body's faces are panels too, for other bodies to slide along (dem_system.hpp).
         if constexpr (D == 2) {
-          if (bs.shape == BodySpec<D>::Shape::Polygon) {
-            WallSpec<2> outline;
-            outline.type = WallSpec<2>::Type::Polyline;
-            outline.points = bs.polygon;
-            outline.closed = true;
-            outline.fluid_left = polygon_area(bs.polygon) < 0.0;  // as polyline_points was called above
+          if (!vertices[b].empty()) {
             for (auto pn : wall_panels(outline, body_pts[k], l0, /*to_vertex=*/true)) {
               pn.particle = static_cast<std::uint32_t>(body.begin + k);
               pn.body = static_cast<std::int32_t>(b);
