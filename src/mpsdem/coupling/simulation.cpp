@@ -122,7 +122,9 @@ void Simulation<D>::step_bodies(double dt) {
   const auto& spec = scene_.spec;
   const std::size_t nb = bodies.size();
   const auto pressure = pressure_loads(ps, bodies);
-  const auto viscous = viscous_loads(ps, search_.within(ps.x, spec.mps.w_laplacian.re), bodies, spec.mps);
+  const auto viscous = ps.fluid_begin == ps.size()
+                           ? std::vector<Wrench<D>>(nb)
+                           : viscous_loads(ps, search_.within(ps.x, spec.mps.w_laplacian.re), bodies, spec.mps);
   // The explicit coupling of a body with the incompressible fluid is unstable (a step-to-step sign
   // flip of the load) when the fluid's added mass exceeds the body's. The bodies move with the
   // fluid load relaxed as F_used += w (F - F_used), w = M / (M + C rho_f V): exactly the scheme
@@ -245,7 +247,9 @@ StepReport Simulation<D>::advance(double dt) {
   // The AMG hierarchy is rebuilt on steps that are multiples of amg_reuse: a schedule of the step
   // number alone, so checkpoints (taken at such steps) resume bitwise.
   if (step_ % static_cast<std::size_t>(scene_.spec.mps.amg_reuse) == 0) fluid_.refresh_solver_setup();
-  r.fluid = fluid_.step(scene_.particles, search_, dt, timer_);
+  // A dry case (bodies and walls only) has no fluid to step: its solids carry no fluid load.
+  const bool dry = scene_.particles.fluid_begin == scene_.particles.size();
+  if (!dry) r.fluid = fluid_.step(scene_.particles, search_, dt, timer_);
   if (!scene_.bodies.empty()) {
     auto t = timer_.scope(Phase::Bodies);
     step_bodies(dt);
