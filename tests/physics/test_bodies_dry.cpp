@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <string>
+#include <tuple>
 
 #include "support/reference.hpp"
 #include "support/run_case.hpp"
@@ -13,13 +15,19 @@
 namespace mpsdem {
 namespace {
 
-// Vertical drop of the block's centre at time t on the dry incline with friction mu.
-double incline_drop(double mu, double t, double& speed) {
-  auto sim = testing::load_simulation<2>("sliding_block_dry", {fmt::format("dem.contacts[0].friction={}", mu)});
-  const double y0 = sim.bodies()[0].state.position.y();
-  testing::run_until(sim, t, [](const Simulation<2>&) {});
+// Vertical drop of the body's centre at time t on the dry incline with friction mu (file: the
+// case file in cases/sliding_block_dry). turn: the largest change of its rotation matrix on the way
+// (Frobenius norm; ~ the angle turned, in radians).
+template <int D = 2>
+double incline_drop(double mu, double t, double& speed, const std::string& file = "case.toml", double* turn = nullptr) {
+  auto sim = testing::load_simulation<D>("sliding_block_dry", {fmt::format("dem.contacts[0].friction={}", mu)}, file);
+  const double y0 = sim.bodies()[0].state.position[D - 1];
+  const Mat<D> r0 = sim.bodies()[0].rotation();
+  double w = 0.0;
+  testing::run_until(sim, t, [&](const Simulation<D>& s) { w = std::max(w, (s.bodies()[0].rotation() - r0).norm()); });
   speed = sim.bodies()[0].state.velocity.norm();
-  return y0 - sim.bodies()[0].state.position.y();
+  if (turn) *turn = w;
+  return y0 - sim.bodies()[0].state.position[D - 1];
 }
 
 TEST(DryIncline, CoulombFrictionMatchesAnalytic) {
@@ -32,6 +40,27 @@ TEST(DryIncline, CoulombFrictionMatchesAnalytic) {
                 100 * (drop - expected) / expected);
     EXPECT_NEAR(drop, expected, testing::tolerance("sliding_block_dry", "drop") * expected);
   }
+}
+
+// The same in 3D: a box turned 45 degrees about y on an extruded plane (two-axis DEM panels, six
+// degrees of freedom), and Heinrich's wedge as a prism (its mass and inertia from the x-z outline).
+TEST(DryIncline, CoulombFrictionMatchesAnalyticIn3D) {
+  const auto ref = testing::read_reference("sliding_block_dry", "analytic_block_on_45deg_incline_coulomb.csv");
+  for (const auto& [file, mu, column] : {std::tuple{"box_3d.toml", 0.27, "vdrop_dry_mu0.27"},
+                                          std::tuple{"box_3d.toml", 0.36, "vdrop_dry_mu0.36"},
+                                          std::tuple{"wedge_3d.toml", 0.27, "vdrop_dry_mu0.27"}}) {
+    double speed = 0.0, turn = 0.0;
+    const double drop = incline_drop<3>(mu, 0.3, speed, file, &turn);
+    const double expected = testing::interpolate(ref.column("t"), ref.column(column), 0.3);
+    std::printf("3D %s, mu = %.2f: vertical drop at t = 0.3 s %.6f m, analytic %.6f m (%+.4f %%), turned at most %.1e rad\n",
+                file, mu, drop, expected, 100 * (drop - expected) / expected, turn);
+    EXPECT_NEAR(drop, expected, testing::tolerance("sliding_block_dry", "drop") * expected);
+    EXPECT_LT(turn, 1e-4);  // a body sliding flat on a plane does not turn (the contact springs tilt it ~1e-6)
+  }
+  double speed = 0.0;
+  const double drop = incline_drop<3>(1.2, 0.3, speed, "box_3d.toml");
+  std::printf("3D box, mu = 1.2: speed after 0.3 s %.3e m/s, drop %.3e m\n", speed, drop);
+  EXPECT_LT(speed, testing::tolerance("sliding_block_dry", "stuck_speed"));
 }
 
 // bodies[].release_time: held still until 0.1 s, then the analytic curve in t - 0.1.

@@ -11,13 +11,20 @@
 namespace mpsdem {
 namespace {
 
-// Top of the water (highest fluid particle + l0/2) in a strip |x - x0| < half.
-double water_level(const ParticleSet<2>& ps, double x0, double half, double l0) {
+// Top of the water (highest fluid particle + l0/2) among the fluid particles at positions `near`
+// accepts.
+template <int D, class Near>
+double water_level(const ParticleSet<D>& ps, Near near, double l0) {
   double top = -1e9;
   for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
-    if (std::abs(ps.x[i].x() - x0) < half) top = std::max(top, ps.x[i].y());
+    if (near(ps.x[i])) top = std::max(top, ps.x[i][D - 1]);
   }
   return top + 0.5 * l0;
+}
+
+// In a strip |x - x0| < half (2D).
+double water_level(const ParticleSet<2>& ps, double x0, double half, double l0) {
+  return water_level<2>(ps, [&](const Vec<2>& x) { return std::abs(x.x() - x0) < half; }, l0);
 }
 
 TEST(Flotation, HalfSubmergedAtDensity500) {
@@ -33,6 +40,27 @@ TEST(Flotation, HalfSubmergedAtDensity500) {
   });
   draft /= samples;
   std::printf("density 500: submerged depth %.4f m of %.4f m (%+.2f l0 from half)\n", draft, h, (draft - 0.5 * h) / l0);
+  EXPECT_NEAR(draft, 0.5 * h, testing::tolerance("floating_block", "draft") * l0);
+}
+
+// The same in 3D: a cube of density 500, heave only, in a square tank; the level is read in the
+// tank's four corner columns, away from the cube.
+TEST(Flotation, HalfSubmergedAtDensity500In3D) {
+  auto sim = testing::load_simulation<3>("floating_block", {}, "box_3d.toml");
+  const double l0 = sim.spec().mps.spacing, h = 0.1, end = sim.spec().time.end;
+  const Vec<3> lo = sim.spec().walls[0].min, hi = sim.spec().walls[0].max;
+  const auto corner = [&](const Vec<3>& x) {
+    return (x.x() < lo.x() + 5 * l0 || x.x() > hi.x() - 5 * l0) && (x.y() < lo.y() + 5 * l0 || x.y() > hi.y() - 5 * l0);
+  };
+  double draft = 0.0;
+  int samples = 0;
+  testing::run_until(sim, end, [&](const Simulation<3>& s) {
+    if (s.time() < end - 0.4) return;
+    draft += water_level<3>(s.particles(), corner, l0) - (s.bodies()[0].state.position.z() - 0.5 * h);
+    ++samples;
+  });
+  draft /= samples;
+  std::printf("3D, density 500: submerged depth %.4f m of %.4f m (%+.2f l0 from half)\n", draft, h, (draft - 0.5 * h) / l0);
   EXPECT_NEAR(draft, 0.5 * h, testing::tolerance("floating_block", "draft") * l0);
 }
 

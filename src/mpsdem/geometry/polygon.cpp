@@ -46,7 +46,7 @@ bool segments_cross(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c, const Vec
 
 PolygonMass polygon_mass(const std::vector<Vec<2>>& poly) {
   // Green's theorem over the edges, about the origin, then shifted to the centroid.
-  double a = 0.0, jz = 0.0;
+  double a = 0.0, jz = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0;
   Vec<2> c = Vec<2>::Zero();
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const Vec<2>& p = poly[i];
@@ -55,13 +55,19 @@ PolygonMass polygon_mass(const std::vector<Vec<2>>& poly) {
     a += 0.5 * w;
     c += (p + q) * w / 6.0;
     jz += w * (p.squaredNorm() + p.dot(q) + q.squaredNorm()) / 12.0;
+    sxx += w * (p.x() * p.x() + p.x() * q.x() + q.x() * q.x()) / 12.0;
+    syy += w * (p.y() * p.y() + p.y() * q.y() + q.y() * q.y()) / 12.0;
+    sxy += w * (p.x() * q.y() + 2.0 * p.x() * p.y() + 2.0 * q.x() * q.y() + q.x() * p.y()) / 24.0;
   }
   c /= a;
   PolygonMass m;
   m.area = std::abs(a);
   m.centroid = c;
-  // Orientation flips the sign of a and jz together.
+  // Orientation flips the sign of a and of the moments together.
+  const double sign = a < 0.0 ? -1.0 : 1.0;
   m.polar_moment = std::abs(jz) - m.area * c.squaredNorm();
+  m.second_moment << sign * sxx - m.area * c.x() * c.x(), sign * sxy - m.area * c.x() * c.y(),
+      sign * sxy - m.area * c.x() * c.y(), sign * syy - m.area * c.y() * c.y();
   return m;
 }
 

@@ -23,6 +23,7 @@ struct PolygonMass {
   double area;
   Vec<2> centroid;
   double polar_moment;
+  Mat<2> second_moment;  // [[int x^2, int x y], [int x y, int y^2]] dA about the centroid (m^4)
 };
 PolygonMass polygon_mass(const std::vector<Vec<2>>& poly);
 

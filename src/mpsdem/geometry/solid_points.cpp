@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mpsdem/geometry/point_grid.hpp"
+#include "mpsdem/geometry/polygon.hpp"
 
 namespace mpsdem {
 
@@ -67,6 +68,64 @@ std::vector<SolidPoint<2>> polyline_points(const std::vector<Vec<2>>& pts, bool 
     if (!closed) {
       out.push_back({q[nv - 1], layer == 0 ? vert_n[nv - 1] : Vec<2>::Zero(), layer, static_cast<int>(ns - 1),
                      true, (pts[nv - 1] - pts[nv - 2]).norm() / std::max(1L, std::lround((pts[nv - 1] - pts[nv - 2]).norm() / l0)), 0});
+    }
+  }
+  return out;
+}
+
+std::vector<SolidPoint<3>> extrude_points(const std::vector<SolidPoint<2>>& profile, const Vec<2>& y_range, double l0) {
+  const int n = std::max(1, static_cast<int>(std::lround((y_range[1] - y_range[0]) / l0)));
+  const double s = (y_range[1] - y_range[0]) / n;
+  std::vector<SolidPoint<3>> out;
+  out.reserve(profile.size() * static_cast<std::size_t>(n));
+  for (const auto& p : profile) {
+    for (int k = 0; k < n; ++k) {
+      const double y = y_range[0] + (k + 0.5) * s;
+      out.push_back({Vec<3>(p.x[0], y, p.x[1]), Vec<3>(p.normal[0], 0.0, p.normal[1]), p.layer, p.segment,
+                     p.vertex, std::min(p.spacing, s), p.source});
+    }
+  }
+  return out;
+}
+
+std::vector<SolidPoint<3>> prism_body_points(const std::vector<Vec<2>>& outline, const Vec<2>& y_range, double l0,
+                                             int layers) {
+  // The fluid is outside: on the right of a counter-clockwise outline.
+  const bool fluid_left = polygon_area(outline) < 0.0;
+  Vec<2> lo = outline[0], hi = outline[0];
+  for (const auto& p : outline) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const int rings = static_cast<int>(std::ceil(0.5 * (hi - lo).maxCoeff() / l0)) + 1;
+  std::vector<SolidPoint<2>> section;
+  for (const auto& p : polyline_points(outline, fluid_left, true, l0, rings)) {
+    // Deep mitred rings of a polygon that is not a triangle can leave it; those are not the body.
+    if (point_in_polygon(outline, p.x, 1e-9 * l0)) section.push_back(p);
+  }
+  const int nv = static_cast<int>(outline.size());
+  const int n = std::max(1, static_cast<int>(std::lround((y_range[1] - y_range[0]) / l0)));
+  const double s = (y_range[1] - y_range[0]) / n;
+  std::vector<SolidPoint<3>> out;
+  for (int j = 0; j < n; ++j) {
+    const int from_end = std::min(j, n - 1 - j);
+    const double y = y_range[0] + (j + 0.5) * s;
+    for (const auto& p : section) {
+      const int layer = std::min(p.layer, from_end);
+      if (layer > layers) continue;
+      Vec<3> nrm = Vec<3>::Zero();
+      int segment = p.segment;
+      if (layer == 0) {
+        // Fluid-side normals of polyline_points point out of the body here.
+        if (p.layer == 0) nrm += Vec<3>(p.normal[0], 0.0, p.normal[1]);
+        if (from_end == 0) {
+          nrm[1] += j == 0 ? -1.0 : 1.0;
+          if (p.layer != 0) segment = j == 0 ? nv : nv + 1;
+        }
+        nrm.normalize();
+      }
+      out.push_back({Vec<3>(p.x[0], y, p.x[1]), nrm, layer, segment, p.layer == 0 && p.vertex,
+                     std::min(p.spacing, s), 0});
     }
   }
   return out;

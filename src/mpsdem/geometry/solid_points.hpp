@@ -27,6 +27,10 @@ struct SolidPoint {
 std::vector<SolidPoint<2>> polyline_points(const std::vector<Vec<2>>& pts, bool fluid_left,
                                            bool closed, double l0, int layers);
 
+// A 2D profile's points (x, z) extruded along y: copies at the centres of the cells of size
+// ~l0 tiling [y_range[0], y_range[1]], normals (n_x, 0, n_z); segment, vertex and layer kept.
+std::vector<SolidPoint<3>> extrude_points(const std::vector<SolidPoint<2>>& profile, const Vec<2>& y_range, double l0);
+
 // Axis-aligned tank, open at the top (last axis): the inner faces are min/max, the particles at
 // the centres of the cells outside them. Faces (segment): 2a for the low side of axis a, 2a + 1 for
 // the high side; the floor is 2(D-1).
@@ -37,6 +41,14 @@ std::vector<SolidPoint<D>> box_tank_points(const Vec<D>& min, const Vec<D>& max,
 // the wall layer (outward normals), `layers` more rings inside.
 template <int D>
 std::vector<SolidPoint<D>> box_body_points(const Vec<D>& min, const Vec<D>& max, double l0, int layers);
+
+// A solid prism (a 3D body drawn as an x-z outline extruded over y_range): the outline's inward
+// rings (polyline_points, to the middle) in each cell of size ~l0 tiling the width; a point's layer
+// is the smaller of its ring and its cell's distance from the nearer end. Side-face points keep
+// the outline's segment (vertex: the corner of the segment before it too); end-face points have
+// segment outline.size() (at y_min) and outline.size() + 1 (at y_max). Wall-layer normals point out.
+std::vector<SolidPoint<3>> prism_body_points(const std::vector<Vec<2>>& outline, const Vec<2>& y_range, double l0,
+                                             int layers);
 
 // Appends the points as Wall/Dummy particles of `body`: drops points closer than 0.5 l0 to an
 // earlier one (lower layers first), gives each dummy the nearest wall particle as its mirror.

@@ -41,11 +41,12 @@ double estimate_particle_count(const CaseSpec<D>& spec) {
   double count = 0.0;
   for (const auto& r : spec.fluid_regions) {
     double vol = 1.0;
-    if constexpr (D == 2) {
-      vol = r.type == FluidRegionSpec<D>::Type::Polygon ? std::abs(polygon_area(r.polygon))
-                                                        : (r.max - r.min).prod();
-    } else {
+    if (r.type == FluidRegionSpec<D>::Type::Box) {
       vol = (r.max - r.min).prod();
+    } else if constexpr (D == 2) {
+      vol = std::abs(polygon_area(r.polygon));
+    } else {
+      vol = std::abs(polygon_area(r.profile)) * (r.y_range[1] - r.y_range[0]);
     }
     count += vol / std::pow(l0, D);
   }
@@ -54,7 +55,8 @@ double estimate_particle_count(const CaseSpec<D>& spec) {
     if (w.type == WallSpec<D>::Type::Polyline) {
       double len = 0.0;
       for (std::size_t k = 0; k + 1 < w.points.size(); ++k) len += (w.points[k + 1] - w.points[k]).norm();
-      count += lay * len / l0;
+      for (std::size_t k = 0; k + 1 < w.profile.size(); ++k) len += (w.profile[k + 1] - w.profile[k]).norm();
+      count += lay * len / l0 * (D == 2 ? 1.0 : (w.y_range[1] - w.y_range[0]) / l0);
     } else {
       const Vec<D> e = w.max - w.min;
       double area = 0.0;  // faces in contact with the fluid (no lid)
@@ -95,8 +97,13 @@ constexpr std::uint32_t kBodySurfaces = 0x40000000u;
 
 template <int D>
 bool region_contains(const FluidRegionSpec<D>& r, const Vec<D>& p, double tol) {
-  if constexpr (D == 2) {
-    if (r.type == FluidRegionSpec<D>::Type::Polygon) return point_in_polygon(r.polygon, p, tol);
+  if (r.type == FluidRegionSpec<D>::Type::Polygon) {
+    if constexpr (D == 2) {
+      return point_in_polygon(r.polygon, p, tol);
+    } else {
+      return p[1] >= r.y_range[0] - tol && p[1] <= r.y_range[1] + tol &&
+             point_in_polygon(r.profile, Vec<2>(p[0], p[2]), tol);
+    }
   }
   for (int d = 0; d < D; ++d) {
     if (p[d] < r.min[d] - tol || p[d] > r.max[d] + tol) return false;
@@ -206,6 +213,37 @@ std::vector<DemPanel<D>> wall_panels(const WallSpec<D>& w, const SolidPoint<D>& 
       return out;
     }
   }
+  if constexpr (D == 3) {
+    if (w.type == WallSpec<D>::Type::Polyline) {
+      // The profile's panels, stretched over the point's cell along y.
+      WallSpec<2> profile;
+      profile.points = w.profile;
+      profile.closed = w.closed;
+      profile.fluid_left = w.fluid_left;
+      const SolidPoint<2> q{Vec<2>(p.x[0], p.x[2]), Vec<2>(p.normal[0], p.normal[2]), p.layer, p.segment, p.vertex,
+                            p.spacing, p.source};
+      const double width = w.y_range[1] - w.y_range[0];
+      const double sy = width / std::max(1L, std::lround(width / l0));
+      for (const auto& p2 : wall_panels(profile, q, l0)) {
+        DemPanel<3> pn{};
+        pn.surface = p2.surface;
+        pn.normal = Vec<3>(p2.normal[0], 0.0, p2.normal[1]);
+        // The 2D tangent (n_y, -n_x) of panel_coordinates<2>, and y: the panel's sides in 3D.
+        const Vec<3> along(p2.normal[1], 0.0, -p2.normal[0]);
+        pn.lo = Vec<2>::Constant(1e300);
+        pn.hi = Vec<2>::Constant(-1e300);
+        for (double a : {p2.lo[0], p2.hi[0]}) {
+          for (double b : {-0.5 * sy, 0.5 * sy}) {
+            const Vec<2> c = panel_coordinates<3>(Vec<3>(a * along + b * Vec<3>::UnitY()), pn.normal);
+            pn.lo = pn.lo.cwiseMin(c);
+            pn.hi = pn.hi.cwiseMax(c);
+          }
+        }
+        out.push_back(pn);
+      }
+      return out;
+    }
+  }
   // Box tank: one panel per inner face the point lies on, clipped at the edges it shares.
   const double tol = 1e-6 * l0;
   auto cell = [&](int a) { return (w.max[a] - w.min[a]) / std::max(1L, std::lround((w.max[a] - w.min[a]) / l0)); };
@@ -244,6 +282,38 @@ std::vector<DemPanel<D>> wall_panels(const WallSpec<D>& w, const SolidPoint<D>& 
   return out;
 }
 
+// The faces a wall-layer point of a prism body lies on: side faces by the outline's segment
+// (a vertex: the one before it too), the end faces (outline size, + 1) by the normal's y part.
+template <int D>
+std::vector<int> prism_faces(const BodySpec<D>& b, const SolidPoint<D>& p) {
+  std::vector<int> f;
+  if constexpr (D == 3) {
+    const int nv = static_cast<int>(b.profile.size());
+    const bool side = std::hypot(p.normal[0], p.normal[2]) > 1e-9;
+    if (side) {
+      f.push_back(p.segment);
+      if (p.vertex) f.push_back((p.segment + nv - 1) % nv);
+    }
+    if (p.normal[1] < -1e-9) f.push_back(nv);
+    if (p.normal[1] > 1e-9) f.push_back(nv + 1);
+  }
+  return f;
+}
+
+// Whether a body's surface point is one of its DEM spheres (dem_segments).
+template <int D>
+bool body_point_carries_dem(const BodySpec<D>& b, const SolidPoint<D>& p, int segments) {
+  if (D == 3 && b.shape == BodySpec<D>::Shape::Polygon) {
+    if (p.layer != 0) return false;
+    if (b.dem_segments.empty()) return true;
+    for (int f : prism_faces(b, p)) {
+      if (std::find(b.dem_segments.begin(), b.dem_segments.end(), f) != b.dem_segments.end()) return true;
+    }
+    return false;
+  }
+  return carries_dem(p, b.dem_segments, segments);
+}
+
 // Pressure panels of a body (eq. 14: n ds per wall particle) that tile its drawn outline: each
 // face's area n_f A_f is shared among the wall particles on it, a particle on k faces taking a
 // 1/k share on each. Sum over the body: the exact closed-surface integral.
@@ -266,6 +336,24 @@ std::vector<Vec<D>> body_panels(const BodySpec<D>& b, const std::vector<SolidPoi
         if (pts[k].layer != 0) continue;
         on[k].push_back(pts[k].segment);
         if (pts[k].vertex) on[k].push_back(static_cast<int>((pts[k].segment + nv - 1) % nv));
+      }
+    }
+  }
+  if constexpr (D == 3) {
+    if (b.shape == BodySpec<D>::Shape::Polygon) {
+      const std::size_t nv = b.profile.size();
+      const bool ccw = polygon_area(b.profile) > 0.0;
+      const double width = b.y_range[1] - b.y_range[0];
+      for (std::size_t e = 0; e < nv; ++e) {
+        const Vec<2> d = b.profile[(e + 1) % nv] - b.profile[e];
+        const Vec<2> out = ccw ? Vec<2>(d.y(), -d.x()) : Vec<2>(-d.y(), d.x());  // |out| = edge length
+        face_vec.push_back(width * Vec<3>(out.x(), 0.0, out.y()));
+      }
+      const double area = std::abs(polygon_area(b.profile));
+      face_vec.push_back(-area * Vec<3>::UnitY());
+      face_vec.push_back(area * Vec<3>::UnitY());
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        if (pts[k].layer == 0) on[k] = prism_faces(b, pts[k]);
       }
     }
   }
@@ -295,13 +383,40 @@ std::vector<Vec<D>> body_panels(const BodySpec<D>& b, const std::vector<SolidPoi
   return panel;
 }
 
+// The rotation a box body is drawn with (rotation_angle about its axis), body to world.
+template <int D>
+Orientation<D> initial_orientation(const BodySpec<D>& b) {
+  if constexpr (D == 2) {
+    return b.rotation_angle;
+  } else {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(b.rotation_angle, b.rotation_axis));
+  }
+}
+
+template <int D>
+Mat<D> rotation_matrix(const Orientation<D>& q) {
+  if constexpr (D == 2) {
+    return Eigen::Rotation2Dd(q).toRotationMatrix();
+  } else {
+    return q.toRotationMatrix();
+  }
+}
+
 template <int D>
 bool inside_body(const BodySpec<D>& b, const Vec<D>& p, double tol) {
-  if constexpr (D == 2) {
-    if (b.shape == BodySpec<D>::Shape::Polygon) return point_in_polygon(b.polygon, p, tol);
+  if (b.shape == BodySpec<D>::Shape::Polygon) {
+    if constexpr (D == 2) {
+      return point_in_polygon(b.polygon, p, tol);
+    } else {
+      return p[1] >= b.y_range[0] - tol && p[1] <= b.y_range[1] + tol &&
+             point_in_polygon(b.profile, Vec<2>(p[0], p[2]), tol);
+    }
   }
+  // A box: p in the box's own frame, about its centre.
+  const Vec<D> c = 0.5 * (b.min + b.max);
+  const Vec<D> q = c + rotation_matrix<D>(initial_orientation(b)).transpose() * (p - c);
   for (int d = 0; d < D; ++d) {
-    if (p[d] < b.min[d] - tol || p[d] > b.max[d] + tol) return false;
+    if (q[d] < b.min[d] - tol || q[d] > b.max[d] + tol) return false;
   }
   return true;
 }
@@ -309,8 +424,8 @@ bool inside_body(const BodySpec<D>& b, const Vec<D>& p, double tol) {
 // Mass, centre of mass and inertia of a uniform body.
 template <int D>
 void mass_properties(const BodySpec<D>& b, RigidBody<D>& body) {
-  if constexpr (D == 2) {
-    if (b.shape == BodySpec<D>::Shape::Polygon) {
+  if (b.shape == BodySpec<D>::Shape::Polygon) {
+    if constexpr (D == 2) {
       const PolygonMass m = polygon_mass(b.polygon);
       const double rho = b.mass > 0.0 ? b.mass / m.area : b.density;
       body.mass = rho * m.area;
@@ -318,8 +433,23 @@ void mass_properties(const BodySpec<D>& b, RigidBody<D>& body) {
       body.volume = m.area;
       body.volume_inertia = m.polar_moment;
       body.state.position = m.centroid;
-      return;
+    } else {
+      // A prism of width w: the section's second moments S (in x, z) times w, plus the width's own
+      // A w^3 / 12 about x and z.
+      const PolygonMass m = polygon_mass(b.profile);
+      const double w = b.y_range[1] - b.y_range[0];
+      const Mat<2>& sm = m.second_moment;
+      body.volume = m.area * w;
+      body.volume_inertia = Mat<3>::Zero();
+      body.volume_inertia(0, 0) = w * sm(1, 1) + m.area * w * w * w / 12.0;
+      body.volume_inertia(1, 1) = w * (sm(0, 0) + sm(1, 1));
+      body.volume_inertia(2, 2) = w * sm(0, 0) + m.area * w * w * w / 12.0;
+      body.volume_inertia(0, 2) = body.volume_inertia(2, 0) = -w * sm(0, 1);
+      body.mass = b.mass > 0.0 ? b.mass : b.density * body.volume;
+      body.inertia = (body.mass / body.volume) * body.volume_inertia;
+      body.state.position = Vec<3>(m.centroid.x(), 0.5 * (b.y_range[0] + b.y_range[1]), m.centroid.y());
     }
+    return;
   }
   const Vec<D> e = b.max - b.min;
   const double volume = e.prod();
@@ -368,16 +498,16 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     const auto& ws = spec.walls[w];
     const int layers = ws.layers > 0 ? ws.layers : auto_layers;
     std::vector<SolidPoint<D>> pts;
-    if constexpr (D == 2) {
-      if (ws.type == WallSpec<D>::Type::Polyline) {
+    if (ws.type == WallSpec<D>::Type::Polyline) {
+      if constexpr (D == 2) {
         pts = polyline_points(ws.points, ws.fluid_left, ws.closed, l0, layers);
+      } else {
+        pts = extrude_points(polyline_points(ws.profile, ws.fluid_left, ws.closed, l0, layers), ws.y_range, l0);
       }
     }
     if (ws.type == WallSpec<D>::Type::BoxTank) pts = box_tank_points<D>(ws.min, ws.max, l0, layers);
     for (auto& p : pts) p.source = static_cast<int>(w);
-    wall_segments.push_back(ws.type == WallSpec<D>::Type::Polyline
-                                ? static_cast<int>(ws.closed ? ws.points.size() : ws.points.size() - 1)
-                                : 2 * D - 1);
+    wall_segments.push_back(wall_segment_count(ws));
     solid.insert(solid.end(), pts.begin(), pts.end());
   }
   const auto kept = append_solid(ps, std::move(solid), l0, kNoBody);
@@ -400,18 +530,26 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     const int layers = bs.layers > 0 ? bs.layers : auto_layers;
     std::vector<SolidPoint<D>> pts;
     int segments = 2 * D;
-    if constexpr (D == 2) {
-      if (bs.shape == BodySpec<D>::Shape::Polygon) {
+    if (bs.shape == BodySpec<D>::Shape::Polygon) {
+      if constexpr (D == 2) {
         // The fluid is outside: on the right of a counter-clockwise outline.
         pts = polyline_points(bs.polygon, polygon_area(bs.polygon) < 0.0, true, l0, layers);
         segments = static_cast<int>(bs.polygon.size());
+      } else {
+        pts = prism_body_points(bs.profile, bs.y_range, l0, layers);
+        segments = static_cast<int>(bs.profile.size()) + 2;
       }
     }
     if (bs.shape == BodySpec<D>::Shape::Box) pts = box_body_points<D>(bs.min, bs.max, l0, layers);
     RigidBody<D> body;
     body.name = bs.name;
     mass_properties(bs, body);
-    if constexpr (D == 3) body.state.orientation = Eigen::Quaterniond::Identity();
+    // The particles are generated unrotated, in the body's frame; place_particles turns them.
+    if (bs.shape == BodySpec<D>::Shape::Box) {
+      body.state.orientation = initial_orientation(bs);
+    } else if constexpr (D == 3) {
+      body.state.orientation = Eigen::Quaterniond::Identity();
+    }
     body.state.velocity = bs.velocity;
     body.state.omega = bs.angular_velocity;
     body.fixed_translation = bs.fixed_translation;
@@ -435,7 +573,7 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     for (std::size_t k = 0; k < body_pts.size(); ++k) {
       body.local_x.push_back(body_pts[k].x - body.state.position);
       body.local_normal.push_back(ps.normal[body.begin + k]);
-      if (!bs.material.empty() && carries_dem(body_pts[k], bs.dem_segments, segments)) {
+      if (!bs.material.empty() && body_point_carries_dem(bs, body_pts[k], segments)) {
         ps.dem[body.begin + k] = 1;
         spheres.push_back({static_cast<std::uint32_t>(b), body.local_x.back(), spec.dem.radius * l0,
                            material_id(bs.material)});
@@ -457,27 +595,42 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     // corner would sink that far into what it hits (1.6 r for the 45 degree corner of a wedge). A
     // smaller DEM-only sphere tucked into the corner, touching both faces from inside, brings the
     // contact to within 0.1 l0 of the tip without sticking out of the faces.
-    if constexpr (D == 2) {
-      if (!bs.material.empty() && bs.shape == BodySpec<D>::Shape::Polygon) {
-        const std::size_t nv = bs.polygon.size();
-        const double r = spec.dem.radius * l0;
-        const bool ccw = polygon_area(bs.polygon) > 0.0;
-        for (std::size_t v = 0; v < nv; ++v) {
-          const int prev = static_cast<int>((v + nv - 1) % nv), next = static_cast<int>(v);
-          const bool chosen = bs.dem_segments.empty() ||
-                              std::find(bs.dem_segments.begin(), bs.dem_segments.end(), prev) != bs.dem_segments.end() ||
-                              std::find(bs.dem_segments.begin(), bs.dem_segments.end(), next) != bs.dem_segments.end();
-          if (!chosen) continue;
-          const Vec<2> e_in = (bs.polygon[v] - bs.polygon[(v + nv - 1) % nv]).normalized();
-          const Vec<2> e_out = (bs.polygon[(v + 1) % nv] - bs.polygon[v]).normalized();
-          auto outward = [&](const Vec<2>& e) { return ccw ? Vec<2>(e.y(), -e.x()) : Vec<2>(-e.y(), e.x()); };
-          const Vec<2> bisector = (outward(e_in) + outward(e_out)).normalized();
-          const double s_half = std::clamp(bisector.dot(outward(e_in)), 0.05, 1.0);  // sin(half interior angle)
-          if (s_half > 0.95) continue;  // nearly flat: the wall particles cover it
-          const double rc = std::min(r, 0.1 * l0 / (1.0 / s_half - 1.0));
-          const Vec<2> centre = bs.polygon[v] - (rc / s_half) * bisector;
+    // A prism (3D) gets the same corner spheres along each of its edges, one per cell of its width.
+    if (!bs.material.empty() && bs.shape == BodySpec<D>::Shape::Polygon) {
+      std::vector<Vec<2>> section;
+      if constexpr (D == 2) {
+        section = bs.polygon;
+      } else {
+        section = bs.profile;
+      }
+      const std::size_t nv = section.size();
+      const double r = spec.dem.radius * l0;
+      const bool ccw = polygon_area(section) > 0.0;
+      for (std::size_t v = 0; v < nv; ++v) {
+        const int prev = static_cast<int>((v + nv - 1) % nv), next = static_cast<int>(v);
+        const bool chosen = bs.dem_segments.empty() ||
+                            std::find(bs.dem_segments.begin(), bs.dem_segments.end(), prev) != bs.dem_segments.end() ||
+                            std::find(bs.dem_segments.begin(), bs.dem_segments.end(), next) != bs.dem_segments.end();
+        if (!chosen) continue;
+        const Vec<2> e_in = (section[v] - section[(v + nv - 1) % nv]).normalized();
+        const Vec<2> e_out = (section[(v + 1) % nv] - section[v]).normalized();
+        auto outward = [&](const Vec<2>& e) { return ccw ? Vec<2>(e.y(), -e.x()) : Vec<2>(-e.y(), e.x()); };
+        const Vec<2> bisector = (outward(e_in) + outward(e_out)).normalized();
+        const double s_half = std::clamp(bisector.dot(outward(e_in)), 0.05, 1.0);  // sin(half interior angle)
+        if (s_half > 0.95) continue;  // nearly flat: the wall particles cover it
+        const double rc = std::min(r, 0.1 * l0 / (1.0 / s_half - 1.0));
+        const Vec<2> centre = section[v] - (rc / s_half) * bisector;
+        if constexpr (D == 2) {
           spheres.push_back({static_cast<std::uint32_t>(b), Vec<2>(centre - body.state.position), rc,
                              material_id(bs.material), true});
+        } else {
+          const double width = bs.y_range[1] - bs.y_range[0];
+          const int n = std::max(1, static_cast<int>(std::lround(width / l0)));
+          for (int j = 0; j < n; ++j) {
+            const Vec<3> c(centre.x(), bs.y_range[0] + (j + 0.5) * width / n, centre.y());
+            spheres.push_back({static_cast<std::uint32_t>(b), Vec<3>(c - body.state.position), rc,
+                               material_id(bs.material), true});
+          }
         }
       }
     }

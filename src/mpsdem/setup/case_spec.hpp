@@ -16,6 +16,10 @@ struct WallSpec {
   std::string name;
   Type type = Type::Polyline;
   std::vector<Vec<D>> points;     // polyline (2D): the wall surface, fluid on `fluid_side`
+  // Polyline in 3D: the profile in the x-z plane ([x, z] points, fluid on `fluid_side` as seen
+  // with y pointing into the page), extruded along y over [y_range[0], y_range[1]].
+  std::vector<Vec<2>> profile;
+  Vec<2> y_range = Vec<2>::Zero();
   bool fluid_left = true;
   bool closed = false;
   Vec<D> min = Vec<D>::Zero();    // box tank: the inner faces; open at the top
@@ -25,14 +29,29 @@ struct WallSpec {
   std::vector<int> dem_segments;  // polyline segments (or box faces) that carry DEM; empty = all
 };
 
+// The straight parts of a wall (polyline segments; box tank faces, the open top excluded): what
+// `dem_segments` indexes.
+template <int D>
+int wall_segment_count(const WallSpec<D>& w) {
+  if (w.type == WallSpec<D>::Type::BoxTank) return 2 * D - 1;
+  const std::size_t n = D == 2 ? w.points.size() : w.profile.size();
+  return static_cast<int>(w.closed ? n : n - 1);
+}
+
 template <int D>
 struct BodySpec {
   enum class Shape { Polygon, Box };
   std::string name;
   Shape shape = Shape::Polygon;
   std::vector<Vec<D>> polygon;        // 2D: the outline at t = 0 [m]
-  Vec<D> min = Vec<D>::Zero();        // box corners at t = 0 [m]
+  // 3D polygon (a prism): the x-z outline ([x, z] points), extruded over y_range [m].
+  std::vector<Vec<2>> profile;
+  Vec<2> y_range = Vec<2>::Zero();
+  Vec<D> min = Vec<D>::Zero();        // box corners before the initial rotation [m]
   Vec<D> max = Vec<D>::Zero();
+  // Box: turned by this angle about an axis through its centre at t = 0 (2D: about z).
+  double rotation_angle = 0.0;        // [rad]
+  Vec<3> rotation_axis = Vec<3>::UnitY();  // 3D, unit
   double density = 0.0;               // kg/m^3; or
   double mass = 0.0;                  // kg (2D: per metre of width), when > 0 it wins
   Vec<D> velocity = Vec<D>::Zero();   // initial, of the centre of mass [m/s]
@@ -68,8 +87,10 @@ struct FluidRegionSpec {
   enum class Type { Polygon, Box };
   std::string name;
   Type type = Type::Box;
-  std::vector<Vec<D>> polygon;    // 2D only
-  Vec<D> min = Vec<D>::Zero();
+  std::vector<Vec<D>> polygon;    // 2D: the region
+  std::vector<Vec<2>> profile;    // 3D polygon: [x, z] points, extruded over y_range
+  Vec<2> y_range = Vec<2>::Zero();
+  Vec<D> min = Vec<D>::Zero();    // the region (box) or its bounding box (polygon)
   Vec<D> max = Vec<D>::Zero();
   Vec<D> velocity = Vec<D>::Zero();
 };

@@ -238,23 +238,36 @@ void read_dem_surface(TomlReader& t, int segments, std::string& material, std::v
   }
 }
 
+// [y_min, y_max] of a 3D wall or fluid region drawn as an x-z profile extruded along y.
+Vec<2> read_y_range(TomlReader& t) {
+  const Vec<2> y = t.vec<2>("y_range");
+  if (!(y[1] > y[0])) t.fail("y_range", fmt::format("must be [y_min, y_max] with y_max > y_min (got [{}, {}])", y[0], y[1]));
+  return y;
+}
+
 template <int D>
 WallSpec<D> read_wall(TomlReader& t, std::set<std::string>& names, std::size_t index) {
   WallSpec<D> w;
   w.name = read_name(t, fmt::format("wall{}", index), names);
   const std::string type = t.choice("type", {"polyline", "box_tank"}, D == 2 ? "polyline" : "box_tank");
   if (type == "polyline") {
-    if (D != 2) t.fail("type", "'polyline' walls are 2D only; use 'box_tank' in 3D");
     w.type = WallSpec<D>::Type::Polyline;
-    w.points = t.points<D>("points", 2);
     w.closed = t.boolean("closed", false);
     w.fluid_left = t.choice("fluid_side", {"left", "right"}, "left") == "left";
-    for (std::size_t k = 0; k + 1 < w.points.size(); ++k) {
-      if ((w.points[k + 1] - w.points[k]).norm() < 1e-12) {
+    std::vector<Vec<2>> pts;
+    if constexpr (D == 2) {
+      w.points = t.points<2>("points", 2);
+      pts = w.points;
+    } else {
+      w.profile = pts = t.points<2>("points", 2);
+      w.y_range = read_y_range(t);
+    }
+    for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+      if ((pts[k + 1] - pts[k]).norm() < 1e-12) {
         t.fail("points", fmt::format("points {} and {} coincide", k, k + 1));
       }
     }
-    if (w.closed && w.points.size() < 3) t.fail("points", "a closed wall needs at least 3 points");
+    if (w.closed && pts.size() < 3) t.fail("points", "a closed wall needs at least 3 points");
   } else {
     w.type = WallSpec<D>::Type::BoxTank;
     w.min = t.vec<D>("min");
@@ -266,10 +279,7 @@ WallSpec<D> read_wall(TomlReader& t, std::set<std::string>& names, std::size_t i
   const long long layers = t.integer("layers", 0);
   if (layers < 0 || layers > 10) t.fail("layers", fmt::format("must be in [0, 10] (got {})", layers));
   w.layers = static_cast<int>(layers);
-  const int segments = w.type == WallSpec<D>::Type::Polyline
-                           ? static_cast<int>(w.closed ? w.points.size() : w.points.size() - 1)
-                           : 2 * D - 1;
-  read_dem_surface(t, segments, w.material, w.dem_segments);
+  read_dem_surface(t, wall_segment_count(w), w.material, w.dem_segments);
   t.finish();
   return w;
 }
@@ -280,16 +290,26 @@ FluidRegionSpec<D> read_region(TomlReader& t, std::set<std::string>& names, std:
   r.name = read_name(t, fmt::format("fluid{}", index), names);
   const std::string type = t.choice("type", {"box", "polygon"}, t.has("polygon") ? "polygon" : "box");
   if (type == "polygon") {
-    if (D != 2) t.fail("type", "'polygon' regions are 2D only; use 'box' in 3D");
     r.type = FluidRegionSpec<D>::Type::Polygon;
-    r.polygon = t.points<D>("polygon", 3);
+    const auto poly = t.points<2>("polygon", 3);
+    if (std::abs(polygon_area(poly)) < 1e-12) t.fail("polygon", "has zero area");
     if constexpr (D == 2) {
-      if (std::abs(polygon_area(r.polygon)) < 1e-12) t.fail("polygon", "has zero area");
-    }
-    r.min = r.max = r.polygon[0];
-    for (const auto& p : r.polygon) {
-      r.min = r.min.cwiseMin(p);
-      r.max = r.max.cwiseMax(p);
+      r.polygon = poly;
+      r.min = r.max = poly[0];
+      for (const auto& p : poly) {
+        r.min = r.min.cwiseMin(p);
+        r.max = r.max.cwiseMax(p);
+      }
+    } else {
+      r.profile = poly;
+      r.y_range = read_y_range(t);
+      Vec<2> lo = poly[0], hi = poly[0];
+      for (const auto& p : poly) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      r.min = Vec<3>(lo[0], r.y_range[0], lo[1]);
+      r.max = Vec<3>(hi[0], r.y_range[1], hi[1]);
     }
   } else {
     r.type = FluidRegionSpec<D>::Type::Box;
@@ -344,21 +364,25 @@ BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t i
   const std::string shape = t.choice("shape", {"polygon", "box"}, D == 2 ? "polygon" : "box");
   int segments = 0;
   if (shape == "polygon") {
-    if (D != 2) t.fail("shape", "'polygon' bodies are 2D only; use 'box' in 3D");
     b.shape = BodySpec<D>::Shape::Polygon;
-    b.polygon = t.points<D>("polygon", 3);
-    if constexpr (D == 2) {
-      const double a = polygon_area(b.polygon);
-      if (std::abs(a) < 1e-12) t.fail("polygon", "has zero area");
-      // Convex: every turn has the sign of the area (the dummy layers are inward offsets).
-      for (std::size_t k = 0; k < b.polygon.size(); ++k) {
-        const Vec<2> e1 = b.polygon[(k + 1) % b.polygon.size()] - b.polygon[k];
-        const Vec<2> e2 = b.polygon[(k + 2) % b.polygon.size()] - b.polygon[(k + 1) % b.polygon.size()];
-        if (cross(e1, e2) * a < -1e-12) t.fail("polygon", fmt::format("must be convex (turns the wrong way at point {})", (k + 1) % b.polygon.size()));
-        if (e1.norm() < 1e-12) t.fail("polygon", fmt::format("points {} and {} coincide", k, (k + 1) % b.polygon.size()));
-      }
+    const auto poly = t.points<2>("polygon", 3);
+    const double a = polygon_area(poly);
+    if (std::abs(a) < 1e-12) t.fail("polygon", "has zero area");
+    // Convex: every turn has the sign of the area (the dummy layers are inward offsets).
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const Vec<2> e1 = poly[(k + 1) % poly.size()] - poly[k];
+      const Vec<2> e2 = poly[(k + 2) % poly.size()] - poly[(k + 1) % poly.size()];
+      if (cross(e1, e2) * a < -1e-12) t.fail("polygon", fmt::format("must be convex (turns the wrong way at point {})", (k + 1) % poly.size()));
+      if (e1.norm() < 1e-12) t.fail("polygon", fmt::format("points {} and {} coincide", k, (k + 1) % poly.size()));
     }
-    segments = static_cast<int>(b.polygon.size());
+    segments = static_cast<int>(poly.size());
+    if constexpr (D == 2) {
+      b.polygon = poly;
+    } else {
+      b.profile = poly;
+      b.y_range = read_y_range(t);
+      segments += 2;  // the two end faces, at y_min and y_max
+    }
   } else {
     b.shape = BodySpec<D>::Shape::Box;
     b.min = t.vec<D>("min");
@@ -367,6 +391,19 @@ BodySpec<D> read_body(TomlReader& t, std::set<std::string>& names, std::size_t i
       if (!(b.max[d] > b.min[d])) t.fail("max", fmt::format("must exceed min in every axis (axis {})", d));
     }
     segments = 2 * D;
+    if (t.has("rotation_angle")) {
+      const double deg = t.number("rotation_angle");
+      if (!(std::abs(deg) <= 360.0)) t.fail("rotation_angle", fmt::format("must be in [-360, 360] degrees (got {})", deg));
+      b.rotation_angle = deg * std::acos(-1.0) / 180.0;
+    }
+    if constexpr (D == 3) {
+      if (t.has("rotation_axis")) {
+        if (!t.has("rotation_angle")) t.fail("rotation_axis", "needs a 'rotation_angle' (degrees)");
+        const Vec<3> a = t.vec<3>("rotation_axis");
+        if (a.norm() < 1e-12) t.fail("rotation_axis", "must be a non-zero vector");
+        b.rotation_axis = a.normalized();
+      }
+    }
   }
   const bool has_density = t.has("density"), has_mass = t.has("mass");
   if (has_density == has_mass) t.fail("density", "give either 'density' (kg/m^3) or 'mass' (kg, per metre in 2D)");
@@ -466,6 +503,12 @@ void check_fluid_inside_walls(const CaseSpec<D>& c) {
         lo = lo.cwiseMin(p);
         hi = hi.cwiseMax(p);
       }
+      if constexpr (D == 3) {
+        for (const auto& p : w.profile) {
+          lo = lo.cwiseMin(Vec<3>(p[0], w.y_range[0], p[1]));
+          hi = hi.cwiseMax(Vec<3>(p[0], w.y_range[1], p[1]));
+        }
+      }
     }
   }
   const double tol = 1e-9 + 1e-6 * c.mps.spacing;
@@ -482,23 +525,36 @@ void check_fluid_inside_walls(const CaseSpec<D>& c) {
       throw InputError(fmt::format("fluid_regions[{}]", i),
                        fmt::format("fluid lies below the walls ({} < {})", r.min[D - 1], lo[D - 1]));
     }
+    // A fluid polygon edge that crosses a wall segment puts fluid on both sides of the wall (3D:
+    // in the x-z profile, where the region and the wall overlap in y).
+    std::vector<Vec<2>> poly;
     if constexpr (D == 2) {
-      // A fluid polygon edge that crosses a wall segment puts fluid on both sides of the wall.
-      const auto& poly = r.type == FluidRegionSpec<D>::Type::Polygon
-                             ? r.polygon
-                             : std::vector<Vec<2>>{r.min, {r.max[0], r.min[1]}, r.max, {r.min[0], r.max[1]}};
-      for (std::size_t wi = 0; wi < c.walls.size(); ++wi) {
-        const auto& w = c.walls[wi];
-        if (w.type != WallSpec<D>::Type::Polyline) continue;
-        const std::size_t segs = w.closed ? w.points.size() : w.points.size() - 1;
-        for (std::size_t s = 0; s < segs; ++s) {
-          const Vec<2>& a = w.points[s];
-          const Vec<2>& b = w.points[(s + 1) % w.points.size()];
-          for (std::size_t e = 0; e < poly.size(); ++e) {
-            if (segments_cross(a, b, poly[e], poly[(e + 1) % poly.size()])) {
-              throw InputError(fmt::format("fluid_regions[{}]", i),
-                               fmt::format("fluid region crosses wall '{}' (segment {})", w.name, s));
-            }
+      poly = r.type == FluidRegionSpec<D>::Type::Polygon
+                 ? r.polygon
+                 : std::vector<Vec<2>>{r.min, {r.max[0], r.min[1]}, r.max, {r.min[0], r.max[1]}};
+    } else {
+      poly = r.type == FluidRegionSpec<D>::Type::Polygon
+                 ? r.profile
+                 : std::vector<Vec<2>>{{r.min[0], r.min[2]}, {r.max[0], r.min[2]}, {r.max[0], r.max[2]}, {r.min[0], r.max[2]}};
+    }
+    for (std::size_t wi = 0; wi < c.walls.size(); ++wi) {
+      const auto& w = c.walls[wi];
+      if (w.type != WallSpec<D>::Type::Polyline) continue;
+      std::vector<Vec<2>> wp;
+      if constexpr (D == 2) {
+        wp = w.points;
+      } else {
+        if (w.y_range[1] <= r.min[1] + tol || w.y_range[0] >= r.max[1] - tol) continue;
+        wp = w.profile;
+      }
+      const std::size_t segs = w.closed ? wp.size() : wp.size() - 1;
+      for (std::size_t s = 0; s < segs; ++s) {
+        const Vec<2>& a = wp[s];
+        const Vec<2>& b = wp[(s + 1) % wp.size()];
+        for (std::size_t e = 0; e < poly.size(); ++e) {
+          if (segments_cross(a, b, poly[e], poly[(e + 1) % poly.size()])) {
+            throw InputError(fmt::format("fluid_regions[{}]", i),
+                             fmt::format("fluid region crosses wall '{}' (segment {})", w.name, s));
           }
         }
       }
