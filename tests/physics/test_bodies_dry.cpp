@@ -132,14 +132,16 @@ struct Collision {
   double largest_spin = 0.0;           // |omega| of either body [rad/s]
 };
 
-Collision collide(double e, double mass_ratio) {
-  auto sim = testing::load_simulation<2>(
-      "body_contact", {fmt::format("dem.contacts[0].restitution={}", e), fmt::format("bodies[1].density={}", 2000.0 * mass_ratio)});
+template <int D = 2>
+Collision collide(double e, double mass_ratio, const std::string& file = "case.toml") {
+  auto sim = testing::load_simulation<D>(
+      "body_contact", {fmt::format("dem.contacts[0].restitution={}", e), fmt::format("bodies[1].density={}", 2000.0 * mass_ratio)},
+      file);
   const double m1 = sim.bodies()[0].mass, m2 = sim.bodies()[1].mass;
   const double p0 = m1 * sim.bodies()[0].state.velocity.x() + m2 * sim.bodies()[1].state.velocity.x();
   Collision c;
-  testing::run_until(sim, sim.spec().time.end, [&](const Simulation<2>& s) {
-    c.largest_spin = std::max({c.largest_spin, std::abs(s.bodies()[0].state.omega), std::abs(s.bodies()[1].state.omega)});
+  testing::run_until(sim, sim.spec().time.end, [&](const Simulation<D>& s) {
+    c.largest_spin = std::max({c.largest_spin, angular_norm(s.bodies()[0].state.omega), angular_norm(s.bodies()[1].state.omega)});
   });
   c.striker = sim.bodies()[0].state.velocity.x();
   c.target = sim.bodies()[1].state.velocity.x();
@@ -167,6 +169,28 @@ TEST(BodyCollision, VelocitiesAfterTheImpactAreTheAnalyticOnes) {
     EXPECT_NEAR(c.target, v2, testing::tolerance("body_contact", "velocity"));
     EXPECT_LT(c.momentum_change, testing::tolerance("body_contact", "momentum"));
     EXPECT_LT(c.largest_spin, 1e-6);  // a symmetric impact turns neither body
+  }
+}
+
+// The same impact in 3D (two cubes, sphere against sphere), e = 0.2, 0.5 and 0.9, equal masses.
+TEST(BodyCollision, VelocitiesAfterTheImpactAreTheAnalyticOnesIn3D) {
+  const auto ref = testing::read_reference("body_contact", "analytic_head_on_collision.csv");
+  const auto& es = ref.column("e");
+  const auto& ratios = ref.column("mass_ratio");
+  for (std::size_t k = 0; k < es.size(); ++k) {
+    const double e = es[k];
+    if (ratios[k] != 1.0) continue;
+    const auto c = collide<3>(e, 1.0, "box_3d.toml");
+    const double v1 = ref.column("striker_after_over_v0")[k], v2 = ref.column("target_after_over_v0")[k];
+    const double measured_e = c.target - c.striker;
+    std::printf("3D, e = %.1f: striker %+.5f m/s (exact %+.5f), target %.5f (exact %.5f), e measured %.4f (%+.2f %%), "
+                "momentum change %.1e, largest spin %.1e rad/s\n",
+                e, c.striker, v1, c.target, v2, measured_e, 100 * (measured_e - e) / e, c.momentum_change, c.largest_spin);
+    EXPECT_NEAR(measured_e, e, testing::tolerance("body_contact", "restitution") * e);
+    EXPECT_NEAR(c.striker, v1, testing::tolerance("body_contact", "velocity"));
+    EXPECT_NEAR(c.target, v2, testing::tolerance("body_contact", "velocity"));
+    EXPECT_LT(c.momentum_change, testing::tolerance("body_contact", "momentum"));
+    EXPECT_LT(c.largest_spin, 1e-6);
   }
 }
 
