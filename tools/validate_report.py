@@ -42,6 +42,7 @@ HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt
 CONVERGENCE_SLIDE = (0.04, 0.02, 0.01, 0.005)
 CONVERGENCE_DAM_BREAK = (0.0073, 0.00365, 0.001825)  # L/20, L/40, L/80
 COLLISIONS = ((0.2, 1.0), (0.5, 1.0), (0.9, 1.0), (0.5, 2.0))  # (e, target over striker mass), as the C++ test
+DRY_3D = (("box_3d.toml", 0.27), ("box_3d.toml", 0.36), ("wedge_3d.toml", 0.27))  # as the C++ test
 SLIDE_ON_BLOCK = ["bodies[1].velocity=[0.5, 0.0]", "dem.contacts[1].friction=0.0", "time.end=0.15"]  # as the C++ test
 
 
@@ -236,6 +237,52 @@ def flotation(run, out, l0, h=0.1):
         ax.set_xlabel("t [s]")
         ax.set_ylabel("y [m]")
     s.figures.append(figure(os.path.join(out, "floating_block_500.png"), draw))
+    return s
+
+
+def bodies_3d(dry, collisions, floating, out):
+    """3D bodies, as the C++ tests: dry: (file, mu, run) on the 45 degree plane; collisions: (e, run)
+    of two cubes head on; floating: the density-500 cube (cases/floating_block/box_3d.toml)."""
+    s = Section("Bodies in 3D (`box_3d.toml`, `wedge_3d.toml` of sliding_block_dry, body_contact, floating_block)",
+                floating, "Six degrees of freedom, DEM panels with two tangent axes, extruded walls and prisms: a box "
+                "turned onto a dry 45 degree plane and Heinrich's wedge as a prism (drop at 0.3 s against Coulomb), "
+                "two cubes colliding head on (sphere against sphere, no gravity), a cube of density 500 floating "
+                "(heave only; draft over the last 0.4 s).", others=[r for _, _, r in dry] + [r for _, r in collisions])
+    a = ref("sliding_block_dry", "analytic_block_on_45deg_incline_coulomb.csv")
+    tol = tolerance("sliding_block_dry", "drop")
+    for file, mu, run in dry:
+        name = "wedge" if "wedge" in file else "block"
+        b = run.csv(f"bodies/{name}.csv")
+        got = np.interp(0.3, b["time"], b["z_m"][0] - b["z_m"])
+        exact = np.interp(0.3, a["t"], a[f"vdrop_dry_mu{mu}"])
+        s.check(f"{file}, drop at 0.3 s, mu = {mu}", f"{got:.5f} m (exact {exact:.5f}, {100 * (got - exact) / exact:+.3f} %)",
+                f"within {pct(tol)}", abs(got - exact) < tol * exact)
+    tol_e = tolerance("body_contact", "restitution")
+    for e, run in collisions:
+        v1, v2 = run.csv("bodies/striker.csv")["vx_m_s"][-1], run.csv("bodies/target.csv")["vx_m_s"][-1]
+        s.check(f"cubes head on, e = {e}: (v2' - v1') / v0", f"{v2 - v1:.4f} ({100 * (v2 - v1 - e) / e:+.2f} %)",
+                f"{e} within {pct(tol_e)}", abs(v2 - v1 - e) < tol_e * e)
+    l0, h = 0.01, 0.1
+    b = floating.csv("bodies/block.csv")
+    frames = series_files(os.path.join(floating.dir, "series.pvd"))
+    end = frames[-1][0]
+    drafts = []
+    for t, path in frames:
+        if t < end - 0.4 - 1e-9:
+            continue
+        f = read_vtp(path)
+        x = f["points"][f["kind"] == KIND_FLUID]
+        corner = ((x[:, 0] < 5 * l0) | (x[:, 0] > 0.22 - 5 * l0)) & ((x[:, 1] < 5 * l0) | (x[:, 1] > 0.22 - 5 * l0))
+        drafts.append(x[corner, 2].max() + 0.5 * l0 - (np.interp(t, b["time"], b["z_m"]) - 0.5 * h))
+    draft = float(np.mean(drafts))
+    tol_d = tolerance("floating_block", "draft") * l0
+    s.check("floating cube, submerged depth", f"{draft:.4f} m ({(draft - 0.5 * h) / l0:+.2f} l0 from half)",
+            f"{0.5 * h} m +- {tol_d:g}", abs(draft - 0.5 * h) <= tol_d)
+
+    def draw(ax):
+        ax.plot(b["time"], b["z_m"], "k-", label="floating cube: centre of mass")
+        label_axes(ax, "t [s]", "z [m]")
+    s.figures.append(figure(os.path.join(out, "floating_cube_3d.png"), draw))
     return s
 
 
@@ -859,6 +906,13 @@ def main():
                                              [f"dem.contacts[0].restitution={e}", f"bodies[1].density={2000 * ratio:g}"],
                                              run_root)
     runs["stack"] = Run("stack", "body_contact/stack.toml", [], run_root)
+    for file, mu in DRY_3D:
+        runs[f"dry3d_{file}_{mu}"] = Run(f"dry3d_{file.split('.')[0]}_{mu}", f"sliding_block_dry/{file}",
+                                         [f"dem.contacts[0].friction={mu}"], run_root)
+    for e in (0.2, 0.5, 0.9):
+        runs[f"collide3d_{e}"] = Run(f"collide3d_{e}", "body_contact/box_3d.toml", [f"dem.contacts[0].restitution={e}"],
+                                     run_root)
+    runs["float_3d"] = Run("float_3d", "floating_block/box_3d.toml", [], run_root)
     runs["stack_slide"] = Run("stack_slide", "body_contact/stack.toml", SLIDE_ON_BLOCK, run_root)
     # Heinrich end times: the release (0.2 s, bodies[0].release_time) plus the slide.
     runs["sub_0.02"] = Run("sub_0.02", "heinrich_submarine/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
@@ -916,6 +970,8 @@ def main():
         lambda: body_contact([(e, r, runs[f"collide_{e}_{r:g}"]) for e, r in COLLISIONS], runs["stack"],
                              runs["stack_slide"], out),
         lambda: flotation(runs["float_500"], out, 0.01),
+        lambda: bodies_3d([(file, mu, runs[f"dry3d_{file}_{mu}"]) for file, mu in DRY_3D],
+                          [(e, runs[f"collide3d_{e}"]) for e in (0.2, 0.5, 0.9)], runs["float_3d"], out),
         lambda: block_on_floor(runs["block_floor"], out),
         lambda: heinrich(runs["sub_0.02"], out, "submarine", 0.49, 0.27, 0.02),
         lambda: heinrich(runs["aer_0.02"], out, "subaerial", 0.40, 0.36, 0.02),

@@ -95,16 +95,21 @@ namespace {
 // History ids of body faces' DEM panels start here, above every fixed wall's (wall * 4096 + part).
 constexpr std::uint32_t kBodySurfaces = 0x40000000u;
 
+// Inside (or within tol of) a fluid region's or body's polygon: 2D `polygon`, 3D `profile` (x-z)
+// extruded over `y_range`.
+template <class Spec, int D>
+bool inside_drawn_polygon(const Spec& s, const Vec<D>& p, double tol) {
+  if constexpr (D == 2) {
+    return point_in_polygon(s.polygon, p, tol);
+  } else {
+    return p[1] >= s.y_range[0] - tol && p[1] <= s.y_range[1] + tol &&
+           point_in_polygon(s.profile, Vec<2>(p[0], p[2]), tol);
+  }
+}
+
 template <int D>
 bool region_contains(const FluidRegionSpec<D>& r, const Vec<D>& p, double tol) {
-  if (r.type == FluidRegionSpec<D>::Type::Polygon) {
-    if constexpr (D == 2) {
-      return point_in_polygon(r.polygon, p, tol);
-    } else {
-      return p[1] >= r.y_range[0] - tol && p[1] <= r.y_range[1] + tol &&
-             point_in_polygon(r.profile, Vec<2>(p[0], p[2]), tol);
-    }
-  }
+  if (r.type == FluidRegionSpec<D>::Type::Polygon) return inside_drawn_polygon(r, p, tol);
   for (int d = 0; d < D; ++d) {
     if (p[d] < r.min[d] - tol || p[d] > r.max[d] + tol) return false;
   }
@@ -404,14 +409,7 @@ Mat<D> rotation_matrix(const Orientation<D>& q) {
 
 template <int D>
 bool inside_body(const BodySpec<D>& b, const Vec<D>& p, double tol) {
-  if (b.shape == BodySpec<D>::Shape::Polygon) {
-    if constexpr (D == 2) {
-      return point_in_polygon(b.polygon, p, tol);
-    } else {
-      return p[1] >= b.y_range[0] - tol && p[1] <= b.y_range[1] + tol &&
-             point_in_polygon(b.profile, Vec<2>(p[0], p[2]), tol);
-    }
-  }
+  if (b.shape == BodySpec<D>::Shape::Polygon) return inside_drawn_polygon(b, p, tol);
   // A box: p in the box's own frame, about its centre.
   const Vec<D> c = 0.5 * (b.min + b.max);
   const Vec<D> q = c + rotation_matrix<D>(initial_orientation(b)).transpose() * (p - c);
