@@ -41,27 +41,35 @@ def case_name(run):
     return m.group(1) if m else None
 
 
+def dimension(run):
+    """2 or 3 (the case's [case] dimension)."""
+    return int(case_value(run, "dimension", 2))
+
+
 def release_time(run):
     """The (first) body's bodies[].release_time [s]: the instant the paper calls t = 0."""
     return case_value(run, "release_time", 0.0)
 
 
 def body_displacement(csv_path, t0=0.0):
-    """(time since t0, vertical drop of the centre of mass) of one bodies/<name>.csv [s, m]."""
+    """(time since t0, vertical drop of the centre of mass) of one bodies/<name>.csv [s, m]; the
+    vertical is y in 2D, z in 3D."""
     b = read_csv(csv_path)
-    return b["time"] - t0, b["y_m"][0] - b["y_m"]
+    up = b["z_m"] if "z_m" in b else b["y_m"]
+    return b["time"] - t0, up[0] - up
 
 
-def free_surface_profile(frame, spacing, x_min=None, x_max=None, min_density_ratio=0.0):
+def free_surface_profile(frame, spacing, x_min=None, x_max=None, min_density_ratio=0.0, vertical=1):
     """Free-surface elevation against x: in bins one spacing wide, the highest fluid particle
     plus half a spacing (the top of its cell). Bins without fluid are NaN. min_density_ratio > 0
     leaves out spray: particles whose number density n/n0 is below it (0.5: fewer than about
-    half the neighbours of a particle inside the water)."""
+    half the neighbours of a particle inside the water). vertical: the axis of elevation, 1 (y)
+    in 2D, 2 (z) in 3D (the highest particle across the width)."""
     keep = frame["kind"] == KIND_FLUID
     if min_density_ratio > 0.0:
         keep &= frame["density_ratio"] >= min_density_ratio
     pts = frame["points"][keep]
-    x, y = pts[:, 0], pts[:, 1]
+    x, y = pts[:, 0], pts[:, vertical]
     lo = x.min() if x_min is None else x_min
     hi = x.max() if x_max is None else x_max
     edges = np.arange(lo, hi + spacing, spacing)
@@ -103,10 +111,26 @@ def reference_curves(run, ref_files):
     return out
 
 
+def reference_folder(run):
+    """The reference/ folder next to the case file the run was made from (run.json), else that of
+    cases/<case name>."""
+    import json
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    try:
+        with open(os.path.join(run, "run.json")) as f:
+            case_file = json.load(f)["case"]["file"]
+        for base in ("", root):
+            folder = os.path.join(base, os.path.dirname(case_file), "reference")
+            if os.path.isdir(folder):
+                return folder
+    except (OSError, KeyError, ValueError):
+        pass
+    return os.path.join(root, "cases", case_name(run) or "", "reference")
+
+
 def plot_slides(run, out_dir):
     name = case_name(run)
-    ref_files = glob.glob(os.path.join(os.path.dirname(__file__), "..", "cases", name or "", "reference",
-                                       "analytic_block_on_45deg_incline_coulomb.csv"))
+    ref_files = glob.glob(os.path.join(reference_folder(run), "analytic_block_on_45deg_incline_coulomb.csv"))
     written = []
     for csv_path in sorted(glob.glob(os.path.join(run, "bodies", "*.csv"))):
         body = os.path.splitext(os.path.basename(csv_path))[0]
@@ -133,15 +157,16 @@ def plot_slides(run, out_dir):
 
 
 def plot_free_surface(run, out_dir, times, spacing):
+    up = dimension(run) - 1
     frames = [(ft, read_vtp(path)) for t, ft, path in nearest_frames(run, times)]
     if not any((f["kind"] == KIND_FLUID).any() for _, f in frames):
         return []  # a dry case
     fig, ax = plt.subplots(figsize=(8, 3.5))
     for ft, frame in frames:
-        x, eta = free_surface_profile(frame, spacing)
+        x, eta = free_surface_profile(frame, spacing, vertical=up)
         ax.plot(x, eta, label=f"t = {ft:.2f} s")
     ax.set_xlabel("x [m]")
-    ax.set_ylabel("free surface y [m]")
+    ax.set_ylabel(f"free surface {'yz'[up - 1]} [m]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     path = os.path.join(out_dir, "free_surface.png")
@@ -152,10 +177,21 @@ def plot_free_surface(run, out_dir, times, spacing):
 
 
 def plot_pressure_snapshots(run, out_dir, times, spacing):
+    """x-y pictures in 2D; in 3D the x-z plane of the layer of particles nearest the middle of the
+    fluid's width."""
     written = []
+    three_d = dimension(run) == 3
+    mid = None
     for t, ft, path in nearest_frames(run, times):
         f = read_vtp(path)
         pts, kind, body = f["points"], f["kind"], f["body"]
+        if three_d:
+            y = pts[kind == KIND_FLUID, 1]
+            if len(y):
+                mid = y[np.argmin(np.abs(y - 0.5 * (y.min() + y.max())))]
+                keep = np.abs(pts[:, 1] - mid) < 0.5 * spacing
+                pts, kind, body = pts[keep][:, [0, 2]], kind[keep], body[keep]
+                f = {k: v[keep] for k, v in f.items() if hasattr(v, "__len__") and len(v) == len(keep)}
         fluid = kind == KIND_FLUID
         solid = (kind != KIND_FLUID) & (kind != KIND_DUMMY)
         fig, ax = plt.subplots(figsize=(10, 3.2))
@@ -166,9 +202,9 @@ def plot_pressure_snapshots(run, out_dir, times, spacing):
                    c="0.5", s=s, lw=0)
         fig.colorbar(sc, ax=ax, label="p [Pa]")
         ax.set_aspect("equal")
-        ax.set_title(f"t = {ft:.2f} s")
+        ax.set_title(f"t = {ft:.2f} s" + (f" (slice y = {mid:.3f} m)" if mid is not None else ""))
         ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
+        ax.set_ylabel("z [m]" if three_d else "y [m]")
         out = os.path.join(out_dir, f"pressure_t{ft:.2f}.png")
         fig.tight_layout()
         fig.savefig(out, dpi=110)
