@@ -534,6 +534,12 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
         pts = polyline_points(bs.polygon, polygon_area(bs.polygon) < 0.0, true, l0, layers);
         segments = static_cast<int>(bs.polygon.size());
       } else {
+        // One cell across would leave the two end faces in one layer of particles.
+        if (bs.y_range[1] - bs.y_range[0] < 1.5 * l0) {
+          throw InputError(fmt::format("bodies[{}].y_range", b),
+                           fmt::format("the prism is {:.4g} m wide, less than 1.5 particle spacings ({:.4g} m)",
+                                       bs.y_range[1] - bs.y_range[0], 1.5 * l0));
+        }
         pts = prism_body_points(bs.profile, bs.y_range, l0, layers);
         segments = static_cast<int>(bs.profile.size()) + 2;
       }
