@@ -262,7 +262,11 @@ def bodies_3d(dry, collisions, floating, out):
         v1, v2 = run.csv("bodies/striker.csv")["vx_m_s"][-1], run.csv("bodies/target.csv")["vx_m_s"][-1]
         s.check(f"cubes head on, e = {e}: (v2' - v1') / v0", f"{v2 - v1:.4f} ({100 * (v2 - v1 - e) / e:+.2f} %)",
                 f"{e} within {pct(tol_e)}", abs(v2 - v1 - e) < tol_e * e)
-    l0, h = 0.01, 0.1
+    import tomllib
+    with open(os.path.join(floating.dir, "case.toml"), "rb") as f:
+        case = tomllib.load(f)
+    l0, h = case["numerics"]["spacing"], 0.1
+    lo, hi = case["walls"][0]["min"], case["walls"][0]["max"]
     b = floating.csv("bodies/block.csv")
     frames = series_files(os.path.join(floating.dir, "series.pvd"))
     end = frames[-1][0]
@@ -272,7 +276,8 @@ def bodies_3d(dry, collisions, floating, out):
             continue
         f = read_vtp(path)
         x = f["points"][f["kind"] == KIND_FLUID]
-        corner = ((x[:, 0] < 5 * l0) | (x[:, 0] > 0.22 - 5 * l0)) & ((x[:, 1] < 5 * l0) | (x[:, 1] > 0.22 - 5 * l0))
+        corner = (((x[:, 0] < lo[0] + 5 * l0) | (x[:, 0] > hi[0] - 5 * l0)) &
+                  ((x[:, 1] < lo[1] + 5 * l0) | (x[:, 1] > hi[1] - 5 * l0)))
         drafts.append(x[corner, 2].max() + 0.5 * l0 - (np.interp(t, b["time"], b["z_m"]) - 0.5 * h))
     draft = float(np.mean(drafts))
     tol_d = tolerance("floating_block", "draft") * l0

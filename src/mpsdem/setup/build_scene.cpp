@@ -398,21 +398,13 @@ Orientation<D> initial_orientation(const BodySpec<D>& b) {
   }
 }
 
+// rot: the body's rotation at t = 0 (body to world; a box's rotation_angle).
 template <int D>
-Mat<D> rotation_matrix(const Orientation<D>& q) {
-  if constexpr (D == 2) {
-    return Eigen::Rotation2Dd(q).toRotationMatrix();
-  } else {
-    return q.toRotationMatrix();
-  }
-}
-
-template <int D>
-bool inside_body(const BodySpec<D>& b, const Vec<D>& p, double tol) {
+bool inside_body(const BodySpec<D>& b, const Mat<D>& rot, const Vec<D>& p, double tol) {
   if (b.shape == BodySpec<D>::Shape::Polygon) return inside_drawn_polygon(b, p, tol);
   // A box: p in the box's own frame, about its centre.
   const Vec<D> c = 0.5 * (b.min + b.max);
-  const Vec<D> q = c + rotation_matrix<D>(initial_orientation(b)).transpose() * (p - c);
+  const Vec<D> q = c + rot.transpose() * (p - c);
   for (int d = 0; d < D; ++d) {
     if (q[d] < b.min[d] - tol || q[d] > b.max[d] + tol) return false;
   }
@@ -671,12 +663,14 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
   const double clearance = spec.fluid_clearance * l0 * (1.0 - 1e-6);
   PointGrid<D> solids(std::max(l0, clearance));
   for (std::size_t i = 0; i < ps.fluid_begin; ++i) solids.insert(ps.x[i], i);
+  std::vector<Mat<D>> body_rotation;
+  for (const auto& body : scene.bodies) body_rotation.push_back(body.rotation());
   for (const auto& [p, v] : fluid_nodes(spec)) {
     if (clearance > 0.0 && solids.any_within(p, clearance)) continue;
     bool in_body = false;
     for (std::size_t b = 0; b < spec.bodies.size() && !in_body; ++b) {
       Vec<D> q = p - scene.initial_shift[b];  // the body outline as placed
-      in_body = inside_body(spec.bodies[b], q, 0.0);
+      in_body = inside_body(spec.bodies[b], body_rotation[b], q, 0.0);
     }
     if (in_body) continue;
     ps.add(p, Kind::Fluid);
