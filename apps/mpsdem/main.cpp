@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "mpsdem/core/error.hpp"
@@ -63,7 +64,21 @@ void print_summary(const Scene<D>& scene) {
     }
   }
   if (!scene.bodies.empty() && !scene.dem.empty()) {
-    fmt::print("DEM         dt = {} s, radius {} l0, {} wall panels\n", c.dem.dt, c.dem.radius, scene.dem.panels().size());
+    std::size_t on_walls = 0;
+    for (const auto& pn : scene.dem.panels()) on_walls += pn.body < 0;
+    fmt::print("DEM         dt = {} s, radius {} l0, {} wall panels, {} body face panels\n", c.dem.dt, c.dem.radius, on_walls,
+               scene.dem.panels().size() - on_walls);
+    // Per wall, its panels by segment and material (fixed panels' surface ids: wall * 4096 + segment).
+    for (std::size_t w = 0; w < c.walls.size(); ++w) {
+      std::map<std::pair<int, int>, std::size_t> count;  // (segment, material) -> panels
+      for (const auto& pn : scene.dem.panels()) {
+        if (pn.body < 0 && pn.surface / 4096 == w) ++count[{static_cast<int>(pn.surface % 4096), pn.material}];
+      }
+      if (count.empty()) continue;
+      std::vector<std::string> parts;
+      for (const auto& [key, k] : count) parts.push_back(fmt::format("{} {} ({})", key.first, scene.dem.material_name(key.second), k));
+      fmt::print("            wall '{}': segment material (panels): {}\n", c.walls[w].name, fmt::join(parts, ", "));
+    }
   }
 }
 

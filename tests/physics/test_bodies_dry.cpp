@@ -63,6 +63,32 @@ TEST(DryIncline, CoulombFrictionMatchesAnalyticIn3D) {
   EXPECT_LT(speed, testing::tolerance("sliding_block_dry", "stuck_speed"));
 }
 
+// Per-face DEM materials of a box tank: a cube launched along a side wall it leans on (gravity
+// tilted 30 degrees towards it) slows at mu_floor g cos 30 + mu_side g sin 30, with the side's own
+// friction: 0 (glass) or the floor's.
+TEST(DryWallFaces, EachFaceSlowsTheCubeWithItsOwnFriction) {
+  const double mu_floor = 0.3, v0 = 1.0, t = 0.2;
+  const double g_floor = 9.81 * std::cos(M_PI / 6), g_side = 9.81 * std::sin(M_PI / 6);
+  for (double mu_side : {0.0, 0.3}) {
+    auto sim = testing::load_simulation<3>("sliding_block_dry", {fmt::format("dem.contacts[1].friction={}", mu_side)},
+                                           "along_side_wall_3d.toml");
+    const Mat<3> r0 = sim.bodies()[0].rotation();
+    const Vec<3> x0 = sim.bodies()[0].state.position;
+    double turn = 0.0;
+    testing::run_until(sim, t, [&](const Simulation<3>& s) { turn = std::max(turn, (s.bodies()[0].rotation() - r0).norm()); });
+    const auto& state = sim.bodies()[0].state;
+    const double expected = v0 - (mu_floor * g_floor + mu_side * g_side) * t;
+    const Vec<3> off = state.position - x0;
+    std::printf("cube along the side wall, mu_side = %.1f: speed after %.1f s %.6f m/s, analytic %.6f (%+.4f %%); "
+                "moved off the wall / floor %.1e / %.1e m, turned at most %.1e rad\n",
+                mu_side, t, state.velocity.x(), expected, 100 * (state.velocity.x() - expected) / expected, off.y(),
+                off.z(), turn);
+    EXPECT_NEAR(state.velocity.x(), expected, testing::tolerance("sliding_block_dry", "wall_friction_speed") * expected);
+    EXPECT_LT(std::abs(off.y()) + std::abs(off.z()), 1e-4);  // stays against the wall and on the floor
+    EXPECT_LT(turn, 1e-3);
+  }
+}
+
 // bodies[].release_time: held still until 0.1 s, then the analytic curve in t - 0.1.
 TEST(DryIncline, ReleaseTimeHoldsThenFollowsAnalytic) {
   const auto ref = testing::read_reference("sliding_block_dry", "analytic_block_on_45deg_incline_coulomb.csv");

@@ -94,6 +94,7 @@ class DemSystem {
 
   const std::vector<DemPanel<D>>& panels() const { return panels_; }
   const std::vector<DemSphere<D>>& spheres() const { return spheres_; }
+  const std::string& material_name(int m) const { return materials_[static_cast<std::size_t>(m)]; }
   const ContactParameters& parameters(int a, int b) const;
   bool has_pair(int a, int b) const { return pairs_.count(std::minmax(a, b)) > 0; }
 

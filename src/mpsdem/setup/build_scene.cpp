@@ -483,7 +483,6 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
 
   // Fixed walls: all in one group, so touching walls share particles instead of doubling them.
   std::vector<SolidPoint<D>> solid;
-  std::vector<int> wall_segments;
   for (std::size_t w = 0; w < spec.walls.size(); ++w) {
     const auto& ws = spec.walls[w];
     const int layers = ws.layers > 0 ? ws.layers : auto_layers;
@@ -497,18 +496,20 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     }
     if (ws.type == WallSpec<D>::Type::BoxTank) pts = box_tank_points<D>(ws.min, ws.max, l0, layers);
     for (auto& p : pts) p.source = static_cast<int>(w);
-    wall_segments.push_back(wall_segment_count(ws));
     solid.insert(solid.end(), pts.begin(), pts.end());
   }
   const auto kept = append_solid(ps, std::move(solid), l0, kNoBody);
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const auto& p = kept[i];
     const auto& ws = spec.walls[p.source];
-    if (ws.material.empty() || !carries_dem(p, ws.dem_segments, wall_segments[p.source])) continue;
-    ps.dem[i] = 1;
+    if (p.layer != 0) continue;
+    // One panel per flat part the point lies on, of that part's material (none: no panel).
     for (auto pn : wall_panels(ws, p, l0)) {
+      const std::string& m = segment_material(ws, static_cast<int>(pn.surface));
+      if (m.empty()) continue;
+      ps.dem[i] = 1;
       pn.particle = static_cast<std::uint32_t>(i);
-      pn.material = material_id(ws.material);
+      pn.material = material_id(m);
       pn.surface = static_cast<std::uint32_t>(p.source * 4096) + pn.surface;
       panels.push_back(pn);
     }

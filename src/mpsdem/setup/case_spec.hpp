@@ -1,5 +1,6 @@
 #pragma once
 // A validated case, in SI units: everything read from case.toml, nothing derived from particles.
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -27,7 +28,21 @@ struct WallSpec {
   int layers = 0;                 // dummy layers behind the wall particles; 0 = enough for the kernel
   std::string material;           // non-empty: its wall particles are DEM panels of this material
   std::vector<int> dem_segments;  // polyline segments (or box faces) that carry DEM; empty = all
+  // Instead of the two above: one material per segment ("" = no DEM there), e.g. a flume's
+  // frictionless glass sides around a rough floor.
+  std::vector<std::string> segment_materials;
 };
+
+// The DEM material of segment s of a wall ("" when it carries no DEM).
+template <int D>
+const std::string& segment_material(const WallSpec<D>& w, int s) {
+  static const std::string none;
+  if (!w.segment_materials.empty()) return w.segment_materials[static_cast<std::size_t>(s)];
+  if (w.material.empty()) return none;
+  const bool chosen = w.dem_segments.empty() ||
+                      std::find(w.dem_segments.begin(), w.dem_segments.end(), s) != w.dem_segments.end();
+  return chosen ? w.material : none;
+}
 
 // The straight parts of a wall (polyline segments; box tank faces, the open top excluded): what
 // `dem_segments` indexes.

@@ -280,6 +280,23 @@ WallSpec<D> read_wall(TomlReader& t, std::set<std::string>& names, std::size_t i
   if (layers < 0 || layers > 10) t.fail("layers", fmt::format("must be in [0, 10] (got {})", layers));
   w.layers = static_cast<int>(layers);
   read_dem_surface(t, wall_segment_count(w), w.material, w.dem_segments);
+  if (t.has("segment_materials")) {
+    if (!w.material.empty()) t.fail("segment_materials", "give either 'material' (with 'dem_segments') or 'segment_materials', not both");
+    const int segments = wall_segment_count(w);
+    w.segment_materials = t.strings("segment_materials");
+    if (static_cast<int>(w.segment_materials.size()) != segments) {
+      t.fail("segment_materials", fmt::format("needs one material per segment ({}; \"\" for none), got {}", segments,
+                                              w.segment_materials.size()));
+    }
+    bool any = false;
+    for (const auto& m : w.segment_materials) {
+      if (!m.empty() && !std::regex_match(m, kName)) {
+        t.fail("segment_materials", fmt::format("'{}' must be letters, digits, '_' or '-'", m));
+      }
+      any = any || !m.empty();
+    }
+    if (!any) t.fail("segment_materials", "names no material (leave the key out for a wall without DEM)");
+  }
   t.finish();
   return w;
 }
@@ -569,7 +586,8 @@ void check_dem_materials(const CaseSpec<D>& c) {
   std::set<std::string> wall_mats, body_mats;
   std::map<std::string, int> bodies_of;  // material -> number of bodies made of it
   for (const auto& w : c.walls)
-    if (!w.material.empty()) wall_mats.insert(w.material);
+    for (int k = 0; k < wall_segment_count(w); ++k)
+      if (!segment_material(w, k).empty()) wall_mats.insert(segment_material(w, k));
   for (const auto& b : c.bodies)
     if (!b.material.empty()) body_mats.insert(b.material), ++bodies_of[b.material];
   std::set<std::pair<std::string, std::string>> pairs;
