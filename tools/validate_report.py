@@ -150,9 +150,11 @@ class Section:
                            + (f" (t = {info['simulated_time_s']:.3f} s)." if info else "."))
             particles = info.get("particles", {})
             conserved = particles.get("fluid") == particles.get("fluid_at_end")
+            guard = particles.get("wall_corrections")
             out += ["", f"Wall time {run.wall:.0f} s (1 thread). Particles {particles.get('total', '?')}; fluid "
                     f"{particles.get('fluid', '?')} at the start, {particles.get('fluid_at_end', '?')} at the end "
-                    f"(mass {'conserved' if conserved else '**not conserved**'}).",
+                    f"(mass {'conserved' if conserved else '**not conserved**'})"
+                    + (f"; fluid particles put back out of a wall by the wall guard: {guard}." if guard is not None else "."),
                     "", f"Reproduce: `{cmd}`", ""]
         return "\n".join(out)
 

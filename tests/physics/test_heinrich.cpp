@@ -26,6 +26,8 @@ struct RunOutcome {
   std::vector<SlideOutcome> slides;  // one per body
   std::size_t below_ramp = 0;        // fluid particles found more than l0/2 behind the ramp or floor
   std::size_t fluid_start = 0, fluid_end = 0;
+  std::size_t wall_corrections = 0;  // fluid particles the wall guard put back (mps/wall_guard.hpp)
+  double particle_steps = 0.0;       // fluid particles x steps
 };
 
 // The wedge's outline at the body's current pose.
@@ -92,9 +94,18 @@ RunOutcome run_slides(const std::string& name, double t_end) {
                 o.first_body_contact < 0.0 ? "none" : (std::to_string(o.first_body_contact) + " s").c_str());
   }
   out.fluid_end = sim.particles().size() - sim.particles().fluid_begin;
-  std::printf("%s: fluid behind the ramp %zu, fluid particles %zu -> %zu\n", name.c_str(), out.below_ramp,
-              out.fluid_start, out.fluid_end);
+  out.wall_corrections = sim.wall_corrections();
+  out.particle_steps = static_cast<double>(out.fluid_end) * static_cast<double>(sim.step_count());
+  std::printf("%s: fluid behind the ramp %zu, fluid particles %zu -> %zu, put back by the wall guard %zu (in %.2e particle-steps)\n",
+              name.c_str(), out.below_ramp, out.fluid_start, out.fluid_end, out.wall_corrections, out.particle_steps);
   return out;
+}
+
+// The wall guard keeps fluid out of the ramp by construction; that it rarely has to is the check
+// of the pressure's wall condition (measured 2026-12-18: once in 3.7e7 particle-steps on the
+// submarine case, once in 9.6e6 on the subaerial one, never on two_slides).
+void expect_few_wall_corrections(const RunOutcome& r) {
+  EXPECT_LT(static_cast<double>(r.wall_corrections), 1e-5 * r.particle_steps);
 }
 
 void expect_landed(const std::string& name, const RunOutcome& r, double drop) {
@@ -106,6 +117,31 @@ void expect_landed(const std::string& name, const RunOutcome& r, double drop) {
   EXPECT_EQ(r.below_ramp, 0u);
   EXPECT_EQ(o.inside_slide, 0u);
   EXPECT_EQ(r.fluid_start, r.fluid_end);
+  expect_few_wall_corrections(r);
+}
+
+// The wedge is drawn on the ramp: at l0 = 0.01 m lattice nodes lie on that contact line, 0.52 l0
+// from a ramp particle and 0.54 l0 from a wedge particle, beyond the 0.5 l0 clearance. One such
+// particle ended inside the wedge at 23 kPa for the whole paper-resolution run; the placement
+// must leave no fluid nearer than l0 to two solids (docs/theory.md, "Geometry convention").
+TEST(Heinrich, NoFluidPlacedBetweenTheWedgeAndTheRamp) {
+  for (const char* spacing : {"numerics.spacing=0.01", "numerics.spacing=0.02"}) {
+    auto sim = testing::load_simulation<2>("heinrich_submarine", {spacing});
+    const auto& ps = sim.particles();
+    const double l0 = sim.spec().mps.spacing;
+    std::size_t squeezed = 0;
+    for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+      double to_wall = 1e9, to_body = 1e9;
+      for (std::size_t j = 0; j < ps.fluid_begin; ++j) {
+        const double d = (ps.x[j] - ps.x[i]).norm();
+        (ps.body[j] == kNoBody ? to_wall : to_body) = std::min(ps.body[j] == kNoBody ? to_wall : to_body, d);
+      }
+      squeezed += to_wall < (1.0 - 1e-6) * l0 && to_body < (1.0 - 1e-6) * l0;
+    }
+    std::printf("%s: %zu fluid particles, %zu nearer than l0 to both the ramp and the wedge\n", spacing,
+                ps.size() - ps.fluid_begin, squeezed);
+    EXPECT_EQ(squeezed, 0u);
+  }
 }
 
 // Times after the release at 0.2 s (the case's bodies[0].release_time).
@@ -137,6 +173,7 @@ TEST(TwoSlides, RearCatchesTheFrontWithoutPassingIntoIt) {
   }
   EXPECT_EQ(r.below_ramp, 0u);
   EXPECT_EQ(r.fluid_start, r.fluid_end);
+  expect_few_wall_corrections(r);
 }
 
 }  // namespace

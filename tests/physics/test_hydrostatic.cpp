@@ -20,6 +20,7 @@ struct HydrostaticResult {
   // one; the wall particles sit at +0.5).
   double penetration = -1.0;
   bool false_surface = false;   // a particle below the top two layers was flagged
+  std::size_t wall_corrections = 0;  // fluid particles the wall guard had to put back (none in still water)
   std::size_t fluid_start = 0, fluid_end = 0;
 };
 
@@ -92,6 +93,7 @@ HydrostaticResult<D> run_hydrostatic(const std::string& name, double width, doub
   }
   r.profile_l2 = std::sqrt(perr2 / pref2);
   r.fluid_end = sim.particles().fluid_count();
+  r.wall_corrections = sim.wall_corrections();
   return r;
 }
 
@@ -107,6 +109,7 @@ TEST(Hydrostatic, Tank2D) {
   EXPECT_LT(r.penetration, 0.0);  // no centre on or past a wall
   EXPECT_FALSE(r.false_surface);
   EXPECT_EQ(r.fluid_start, r.fluid_end);
+  EXPECT_EQ(r.wall_corrections, 0u);
 }
 
 TEST(Hydrostatic, Box3D) {
@@ -124,6 +127,7 @@ TEST(Hydrostatic, Box3D) {
   EXPECT_LT(r.penetration, testing::tolerance("hydrostatic_3d", "wall_penetration", "guard"));
   EXPECT_FALSE(r.false_surface);
   EXPECT_EQ(r.fluid_start, r.fluid_end);
+  EXPECT_EQ(r.wall_corrections, 0u);
 }
 
 }  // namespace

@@ -250,6 +250,7 @@ StepReport Simulation<D>::advance(double dt) {
   // A dry case (bodies and walls only) has no fluid to step: its solids carry no fluid load.
   const bool dry = scene_.particles.fluid_begin == scene_.particles.size();
   if (!dry) r.fluid = fluid_.step(scene_.particles, search_, dt, timer_);
+  wall_corrections_ += r.fluid.wall_corrections;
   if (!scene_.bodies.empty()) {
     auto t = timer_.scope(Phase::Bodies);
     step_bodies(dt);

@@ -42,6 +42,8 @@ class Simulation {
   // left through an open side) and returns how many; otherwise 0. Call before check_state.
   std::size_t remove_escaped_fluid();
   std::size_t removed_fluid() const { return removed_fluid_; }
+  // Fluid particles the wall guard has put back onto a solid's surface, over the run (mps/wall_guard.hpp).
+  std::size_t wall_corrections() const { return wall_corrections_; }
 
   double time() const { return time_; }
   std::size_t step_count() const { return step_; }
@@ -96,6 +98,7 @@ class Simulation {
   std::vector<DemStats> dem_stats_;
   std::vector<std::string> warnings_;
   std::size_t removed_fluid_ = 0;
+  std::size_t wall_corrections_ = 0;
 };
 
 }  // namespace mpsdem

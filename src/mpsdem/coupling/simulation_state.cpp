@@ -90,6 +90,7 @@ void Simulation<D>::write_state(BinaryWriter& w) const {
   for (const auto& x : relaxed_fluid_) put_wrench(w, x);
   w.put<std::uint8_t>(first_body_step_ ? 1 : 0);
   w.put<std::uint64_t>(removed_fluid_);
+  w.put<std::uint64_t>(wall_corrections_);
   // DEM histories, in key order (the map's own order is not reproducible).
   std::vector<std::uint64_t> keys;
   for (const auto& kv : scene_.dem.history()) keys.push_back(kv.first);
@@ -156,6 +157,7 @@ void Simulation<D>::read_state(BinaryReader& r) {
   for (auto& x : relaxed_fluid_) x = get_wrench<D>(r);
   first_body_step_ = r.get<std::uint8_t>() != 0;
   removed_fluid_ = r.get<std::uint64_t>();
+  wall_corrections_ = r.get<std::uint64_t>();
   std::vector<std::uint64_t> keys;
   std::vector<Vec<D>> springs;
   r.get_vector(keys);

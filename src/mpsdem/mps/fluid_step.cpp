@@ -5,6 +5,7 @@
 #include "mpsdem/core/error.hpp"
 #include "mpsdem/mps/contact_film.hpp"
 #include "mpsdem/mps/free_surface.hpp"
+#include "mpsdem/mps/wall_guard.hpp"
 
 namespace mpsdem {
 
@@ -152,6 +153,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
       ps.v[i] = u_star_[i] + du;
       ps.x[i] += dt * du;
     }
+    if (params_.wall_guard) stats.wall_corrections = keep_fluid_off_walls(ps, near, params_.spacing);
   }
   return stats;
 }

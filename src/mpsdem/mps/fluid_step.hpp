@@ -18,6 +18,7 @@ struct FluidStepStats {
   std::size_t unknowns = 0;
   std::size_t surface_particles = 0;
   std::size_t film_particles = 0;
+  std::size_t wall_corrections = 0;  // fluid particles put back onto a wall surface (wall_guard)
   bool neighbor_rebuild = false;
 };
 

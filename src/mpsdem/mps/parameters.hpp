@@ -36,6 +36,7 @@ struct MpsParameters {
   // (rho g l0/2 under a level surface, 0 on a vertical one); theory.md, "Free-surface pressure".
   bool surface_pressure_hydrostatic = false;
   bool contact_film = true;        // prescribed wet-film pressure where two solids touch
+  bool wall_guard = true;          // fluid centres past a solid's wall-particle layer are put back (wall_guard.hpp)
   PressureOperator pressure_operator = PressureOperator::Consistent;
   double laplacian_weight = 1.0;   // beta: weight of eq. 6 in the consistent operator
   std::string pressure_solver = "cg-jacobi";

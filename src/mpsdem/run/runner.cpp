@@ -325,6 +325,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   j["particles"] = {{"fluid", counts.fluid}, {"wall", counts.wall}, {"dummy", counts.dummy},
                     {"total", counts.total()}, {"fluid_at_end", sim.particles().fluid_count()},
                     {"fluid_removed", sim.removed_fluid()},
+                    {"wall_corrections", sim.wall_corrections()},
                     {"dummy_layers", layers}};
   j["steps"] = result.steps;
   j["simulated_time_s"] = result.time;

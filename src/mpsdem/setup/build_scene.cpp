@@ -666,8 +666,24 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
   for (std::size_t i = 0; i < ps.fluid_begin; ++i) solids.insert(ps.x[i], i);
   std::vector<Mat<D>> body_rotation;
   for (const auto& body : scene.bodies) body_rotation.push_back(body.rotation());
+  // A gap between two solids (a wall and a body, two bodies) holds fluid only if it is at least
+  // l0 wide, so its fluid sits at least l0 from the solid particles on both sides (they sit l0/2
+  // behind the surfaces). A node nearer than that to two solids lies in a narrower gap: where a
+  // body is drawn on a slanted wall (Heinrich's wedge on its ramp), nodes on the zero-width contact
+  // line were kept at 0.52 l0 from both and, squeezed at the first steps, stayed inside the wedge
+  // at 23 kPa for the whole run (l0 = 0.01 m), or were pushed behind the ramp (3D).
+  auto in_narrow_gap = [&](const Vec<D>& p) {
+    std::int32_t first = -2;
+    bool two = false;
+    solids.for_each_within(p, l0 * (1.0 - 1e-6), [&](std::size_t i, double) {
+      if (first == -2) first = ps.body[i];
+      two = two || ps.body[i] != first;
+    });
+    return two;
+  };
   for (const auto& [p, v] : fluid_nodes(spec)) {
     if (clearance > 0.0 && solids.any_within(p, clearance)) continue;
+    if (!spec.bodies.empty() && in_narrow_gap(p)) continue;
     bool in_body = false;
     for (std::size_t b = 0; b < spec.bodies.size() && !in_body; ++b) {
       Vec<D> q = p - scene.initial_shift[b];  // the body outline as placed

@@ -143,6 +143,7 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   m.clamp_negative_pressure = t.boolean("clamp_negative_pressure", true);
   m.surface_pressure_hydrostatic = t.choice("surface_pressure", {"zero", "hydrostatic"}, "zero") == "hydrostatic";
   m.contact_film = t.boolean("contact_film", true);
+  m.wall_guard = t.boolean("wall_guard", true);
   m.pressure_solver = t.choice("pressure_solver", pressure_solver_names(), default_pressure_solver());
   m.solver_tolerance = t.positive("solver_tolerance", 1.0e-8);
   if (m.solver_tolerance >= 1.0) t.fail("solver_tolerance", "must be < 1 (a relative residual)");
