@@ -128,8 +128,16 @@ void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody
   const double cell = std::max(r_panel, r_sphere);
   std::vector<Mat<D>> rot(bodies.size());
   for (std::size_t b = 0; b < bodies.size(); ++b) rot[b] = bodies[b].rotation();
-  PointGrid<D> grid(cell);
+  if (!fixed_grid_ || cell > fixed_cell_) {
+    fixed_cell_ = 1.5 * cell;  // room for the reach to grow with the step
+    fixed_grid_.emplace(fixed_cell_);
+    for (std::size_t k = 0; k < panels_.size(); ++k) {
+      if (panels_[k].body < 0) fixed_grid_->insert(ps.x[panels_[k].particle], k);
+    }
+  }
+  PointGrid<D> grid(cell);  // the bodies' panels, where they are now
   for (std::size_t k = 0; k < panels_.size(); ++k) {
+    if (panels_[k].body < 0) continue;
     Vec<D> centre;
     placed(panels_[k], ps, bodies, rot, centre);
     grid.insert(centre, k);
@@ -143,11 +151,13 @@ void DemSystem<D>::prepare(const ParticleSet<D>& ps, const std::vector<RigidBody
     sgrid.insert(sx[s], s);
   }
   for (std::size_t s = 0; s < spheres_.size(); ++s) {
-    grid.for_each_within(sx[s], r_panel, [&](std::size_t k, double) {
+    const auto candidate = [&](std::size_t k, double) {
       if (meets(spheres_[s], panels_[k])) {
         sphere_panel_.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(k));
       }
-    });
+    };
+    fixed_grid_->for_each_within(sx[s], r_panel, candidate);
+    grid.for_each_within(sx[s], r_panel, candidate);
     sgrid.for_each_within(sx[s], r_sphere, [&](std::size_t t, double) {
       if (t > s && spheres_[t].body != spheres_[s].body && !(faced(spheres_[s].body) && faced(spheres_[t].body)) &&
           has_pair(spheres_[s].material, spheres_[t].material)) {

@@ -15,12 +15,14 @@
 // The tangential spring of each contact pair is kept across sub-steps and reset on separation.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "mpsdem/bodies/rigid_body.hpp"
 #include "mpsdem/dem/contact_law.hpp"
+#include "mpsdem/geometry/point_grid.hpp"
 
 namespace mpsdem {
 
@@ -125,6 +127,10 @@ class DemSystem {
   // Whether x (world) lies inside body b's convex outline (its vertices_).
   bool inside_outline(std::size_t b, const std::vector<RigidBody<D>>& bodies, const Vec<D>& x) const;
   std::unordered_map<std::uint64_t, Vec<D>> history_;
+  // The fixed walls' panels never move: their grid is kept between steps and rebuilt only when a
+  // step needs larger cells (a 3D flume's side walls hold some 25,000 panels).
+  std::optional<PointGrid<D>> fixed_grid_;
+  double fixed_cell_ = 0.0;
 };
 
 }  // namespace mpsdem
