@@ -68,11 +68,11 @@ void print_summary(const Scene<D>& scene) {
     for (const auto& pn : scene.dem.panels()) on_walls += pn.body < 0;
     fmt::print("DEM         dt = {} s, radius {} l0, {} wall panels, {} body face panels\n", c.dem.dt, c.dem.radius, on_walls,
                scene.dem.panels().size() - on_walls);
-    // Per wall, its panels by segment and material (fixed panels' surface ids: wall * 4096 + segment).
+    // Per wall, its panels by segment and material (see kPartsPerOwner).
     for (std::size_t w = 0; w < c.walls.size(); ++w) {
       std::map<std::pair<int, int>, std::size_t> count;  // (segment, material) -> panels
       for (const auto& pn : scene.dem.panels()) {
-        if (pn.body < 0 && pn.surface / 4096 == w) ++count[{static_cast<int>(pn.surface % 4096), pn.material}];
+        if (pn.body < 0 && pn.surface / kPartsPerOwner == w) ++count[{static_cast<int>(pn.surface % kPartsPerOwner), pn.material}];
       }
       if (count.empty()) continue;
       std::vector<std::string> parts;

@@ -34,7 +34,7 @@ namespace {
 std::uint64_t panel_key(std::uint32_t sphere, std::uint32_t surface) {
   return (std::uint64_t{sphere} << 32) | surface;
 }
-// Vertex ids in the low half: below the body panels' (0x40000000 + ...), above the walls'.
+// Vertex ids in the low half: below the body panels' (kBodySurfaces + ...), above the walls'.
 constexpr std::uint32_t kVertexIds = 0x20000000u;
 std::uint64_t sphere_key(std::uint32_t a, std::uint32_t b) {
   return (std::uint64_t{std::min(a, b)} << 32) | 0x80000000u | std::max(a, b);
@@ -258,7 +258,7 @@ void DemSystem<D>::forces(const ParticleSet<D>& ps, const std::vector<RigidBody<
     const double dist = d.norm();
     const double overlap = spheres_[vp.sphere].radius - dist;
     if (overlap <= 0.0 || dist == 0.0) continue;
-    hits.push_back({vp.sphere, vp.body * 4096 + vp.vertex, With::Vertex, overlap, d / dist, sx[vp.sphere],
+    hits.push_back({vp.sphere, vp.body * kPartsPerOwner + vp.vertex, With::Vertex, overlap, d / dist, sx[vp.sphere],
                     static_cast<std::int32_t>(vp.body)});
     ++active[spheres_[vp.sphere].body];
     ++active[vp.body];

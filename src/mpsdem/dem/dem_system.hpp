@@ -44,6 +44,11 @@ struct DemPanel {
   Vec<D - 1> lo, hi;       // [m] extent along the tangent axes, relative to the centre
 };
 
+// Surface (contact history) ids of panels: a fixed wall's flat part k is wall * kPartsPerOwner + k;
+// a body's face k is kBodySurfaces + body * kPartsPerOwner + k (set up by build_scene).
+inline constexpr std::uint32_t kPartsPerOwner = 4096;
+inline constexpr std::uint32_t kBodySurfaces = 0x40000000u;
+
 // Tangent coordinates of offset t on a panel of normal n (2D: one axis, 3D: two).
 template <int D>
 Vec<D - 1> panel_coordinates(const Vec<D>& t, const Vec<D>& n);

@@ -92,9 +92,6 @@ void check_case_size(const CaseSpec<D>& spec) {
 
 namespace {
 
-// History ids of body faces' DEM panels start here, above every fixed wall's (wall * 4096 + part).
-constexpr std::uint32_t kBodySurfaces = 0x40000000u;
-
 // Inside (or within tol of) a fluid region's or body's polygon: 2D `polygon`, 3D `profile` (x-z)
 // extruded over `y_range`.
 template <class Spec, int D>
@@ -510,7 +507,7 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
       ps.dem[i] = 1;
       pn.particle = static_cast<std::uint32_t>(i);
       pn.material = material_id(m);
-      pn.surface = static_cast<std::uint32_t>(p.source * 4096) + pn.surface;
+      pn.surface = static_cast<std::uint32_t>(p.source) * kPartsPerOwner + pn.surface;
       panels.push_back(pn);
     }
   }
@@ -581,7 +578,7 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
               pn.body = static_cast<std::int32_t>(b);
               pn.local = body.local_x.back();
               pn.material = material_id(bs.material);
-              pn.surface = kBodySurfaces + static_cast<std::uint32_t>(b * 4096) + pn.surface;
+              pn.surface = kBodySurfaces + static_cast<std::uint32_t>(b) * kPartsPerOwner + pn.surface;
               panels.push_back(pn);
             }
           }
