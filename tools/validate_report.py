@@ -649,6 +649,47 @@ def wavemaker(run, out, x_gauge=1.0, window=(3.0, 5.0), depth=0.3, g=9.81):
     return s
 
 
+def standing_wave(run, out, tank=0.68, depth=0.3, g=9.81):
+    """Standing wave (cases/standing_wave), as StandingWave.PeriodAndDecayAgainstLinearTheory: the period
+    and the decay per period of the surface's first mode against linear theory (from the frames)."""
+    l0 = run.info()["mps"]["spacing_m"]
+    k = np.pi / tank
+    theory = 2 * np.pi / np.sqrt(g * k * np.tanh(k * depth))
+    columns = int(round(tank / l0))
+    xc = (np.arange(columns) + 0.5) * l0
+    t, mode = [], []
+    for time_s, path in series_files(os.path.join(run.dir, "series.pvd")):
+        f = read_vtp(path)
+        fluid = f["kind"] == KIND_FLUID
+        x, y = f["points"][fluid, 0], f["points"][fluid, 1]
+        top = np.full(columns, -1e9)
+        np.maximum.at(top, np.clip((x / l0).astype(int), 0, columns - 1), y)
+        t.append(time_s)
+        mode.append(2.0 / columns * np.sum((top - top.mean()) * np.cos(k * xc)))
+    t, mode = np.array(t), np.array(mode)
+    cross = [t[i] - mode[i] * (t[i + 1] - t[i]) / (mode[i + 1] - mode[i])
+             for i in range(len(t) - 1) if (mode[i] > 0) != (mode[i + 1] > 0)]
+    peaks = [np.abs(mode[(t >= a) & (t <= b)]).max() for a, b in zip(cross[:-1], cross[1:])]
+    period = 2 * (cross[-1] - cross[0]) / (len(cross) - 1)
+    kept = (peaks[-1] / peaks[0]) ** (2.0 / (len(peaks) - 1))
+    s = Section("Standing wave (`cases/standing_wave`)", run,
+                f"The first sloshing mode of a {tank} m tank with {depth} m of water (kh = {k * depth:.3f}), released "
+                f"from rest with eta = a cos(kx), a = 0.01 m; l0 = {l0:g} m. Linear theory (Lamb 1932, sec. 227): "
+                f"T = 2 pi / sqrt(g k tanh kh) = {theory:.4f} s, no decay (viscous: 0.03 % per period). The "
+                "surface's first mode from the frames (every 0.02 s; the test samples every step).")
+    tol = tolerance("standing_wave", "period")
+    s.check("period / theory", f"{period / theory:.3f} ({period:.4f} s)", f"1 +- {tol:g}", abs(period / theory - 1) <= tol)
+    tol = tolerance("standing_wave", "decay_per_period")
+    s.check("amplitude kept per period", f"{kept:.3f}", f"1 +- {tol:g}", abs(kept - 1) <= tol)
+
+    def draw(ax):
+        ax.plot(t, mode, "k-", lw=0.9, label="mpsdem: surface's first mode")
+        ax.plot(t, mode[0] * np.cos(2 * np.pi * t / theory), "C0--", lw=0.9, label="linear theory")
+        label_axes(ax, "t [s]", "mode amplitude [m]")
+    s.figures.append(figure(os.path.join(out, "standing_wave.png"), draw))
+    return s
+
+
 def step_comparison(fixed, cfl, out):
     """The slide curve with a CFL-limited fluid step against the paper's fixed 1e-4 s."""
     a, b = fixed.csv("bodies/wedge.csv"), cfl.csv("bodies/wedge.csv")
@@ -970,6 +1011,7 @@ def main():
     runs["aer_0.02"] = Run("aer_0.02", "heinrich_subaerial/case.toml", HEINRICH_COARSE + ["time.end=1.7"], run_root)
     runs["two_slides"] = Run("two_slides", "two_slides/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
     runs["wavemaker"] = Run("wavemaker", "piston_wavemaker/case.toml", ["time.end=5.0"], run_root)
+    runs["standing_wave"] = Run("standing_wave", "standing_wave/case.toml", [], run_root)
     if not args.quick:
         for dt in STUDY_STEPS:
             runs[f"sub_0.02_dt{dt}"] = Run(f"sub_0.02_dt{dt}", "heinrich_submarine/case.toml",
@@ -1029,6 +1071,7 @@ def main():
         lambda: heinrich(runs["aer_0.02"], out, "subaerial", 0.40, 0.36, 0.02),
         lambda: two_slides(runs["two_slides"], out, 0.02),
         lambda: wavemaker(runs["wavemaker"], out),
+        lambda: standing_wave(runs["standing_wave"], out),
     ]
     if convergence:
         builders += [lambda: slide_convergence([convergence[f"conv_sub_{h:g}"] for h in CONVERGENCE_SLIDE], out),
