@@ -667,9 +667,19 @@ def standing_wave(run, out, tank=0.68, depth=0.3, g=9.81):
         t.append(time_s)
         mode.append(2.0 / columns * np.sum((top - top.mean()) * np.cos(k * xc)))
     t, mode = np.array(t), np.array(mode)
-    cross = [t[i] - mode[i] * (t[i + 1] - t[i]) / (mode[i + 1] - mode[i])
-             for i in range(len(t) - 1) if (mode[i] > 0) != (mode[i + 1] > 0)]
-    peaks = [np.abs(mode[(t >= a) & (t <= b)]).max() for a, b in zip(cross[:-1], cross[1:])]
+    # Zero crossings with hysteresis, as the test: one counts when the mode next reaches the other
+    # side's 10 % of its start (noise crosses zero many times as the mode passes through it).
+    band, state, last, peak = 0.1 * abs(mode[0]), 1 if mode[0] > 0 else -1, 0.0, 0.0
+    cross, peaks = [], []
+    for i in range(1, len(t)):
+        if (mode[i - 1] > 0) != (mode[i] > 0):
+            last = t[i - 1] - mode[i - 1] * (t[i] - t[i - 1]) / (mode[i] - mode[i - 1])
+        if state * mode[i] < -band:
+            if cross:
+                peaks.append(peak)
+            cross.append(last)
+            state, peak = -state, 0.0
+        peak = max(peak, abs(mode[i]))
     period = 2 * (cross[-1] - cross[0]) / (len(cross) - 1)
     kept = (peaks[-1] / peaks[0]) ** (2.0 / (len(peaks) - 1))
     s = Section("Standing wave (`cases/standing_wave`)", run,

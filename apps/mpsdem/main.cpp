@@ -12,6 +12,7 @@
 #include "mpsdem/core/error.hpp"
 #include "mpsdem/run/runner.hpp"
 #include "mpsdem/setup/read_case.hpp"
+#include "mpsdem/setup/lattice_fit.hpp"
 #include "mpsdem/setup/scene.hpp"
 #include "mpsdem/version.hpp"
 
@@ -96,9 +97,14 @@ int run_dim(const toml::table& root, const std::string& command, const RunOption
   // run and resume share everything but the run folder's preparation (RunOptions::resume).
   const CaseSpec<D> spec = read_case<D>(root);
   Scene<D> scene = build_scene(spec);
+  const std::vector<std::string> warnings = lattice_fit_warnings(scene);
   if (command == "check") {
     print_summary(scene);
+    for (const auto& w : warnings) fmt::print("warning     {}\n", w);
     return 0;
+  }
+  if (!opt.resume) {
+    for (const auto& w : warnings) fmt::print(stderr, "mpsdem: warning: {}\n", w);
   }
   if (opt.progress) print_summary(scene);
   const RunResult r = run_case(std::move(scene), opt);

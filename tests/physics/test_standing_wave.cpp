@@ -41,16 +41,22 @@ TEST(StandingWave, PeriodAndDecayAgainstLinearTheory) {
     t.push_back(s.time());
     mode.push_back(surface_mode(s.particles(), tank, l0));
   });
-  // Zero crossings (linear interpolation) and the largest |mode| between consecutive ones.
+  // Zero crossings (linear interpolation), with hysteresis: one counts when the mode next reaches
+  // the other side's +-10 % of its start (particle-scale noise crosses zero many times as the
+  // mode passes through it); between them, the largest |mode|.
+  const double band = 0.1 * std::abs(mode.front());
   std::vector<double> crossings, peaks;
-  double peak = 0.0;
+  int state = mode.front() > 0.0 ? 1 : -1;
+  double last_zero = 0.0, peak = 0.0;
   for (std::size_t i = 1; i < t.size(); ++i) {
-    peak = std::max(peak, std::abs(mode[i]));
-    if ((mode[i - 1] > 0.0) != (mode[i] > 0.0)) {
-      crossings.push_back(t[i - 1] - mode[i - 1] * (t[i] - t[i - 1]) / (mode[i] - mode[i - 1]));
-      if (crossings.size() > 1) peaks.push_back(peak);
+    if ((mode[i - 1] > 0.0) != (mode[i] > 0.0)) last_zero = t[i - 1] - mode[i - 1] * (t[i] - t[i - 1]) / (mode[i] - mode[i - 1]);
+    if (state * mode[i] < -band) {
+      if (!crossings.empty()) peaks.push_back(peak);
+      crossings.push_back(last_zero);
+      state = -state;
       peak = 0.0;
     }
+    peak = std::max(peak, std::abs(mode[i]));
   }
   ASSERT_GE(crossings.size(), 5u) << "fewer than two periods seen";
   // A period is two consecutive half periods (the mode may oscillate about a small offset).

@@ -1,0 +1,115 @@
+#include "mpsdem/setup/lattice_fit.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mpsdem {
+
+namespace {
+
+// An axis-aligned wall face: the plane x[axis] = at, the fluid on the side `side` (+1 or -1), over
+// the box [lo, hi] in the other coordinates.
+template <int D>
+struct Face {
+  std::string wall;
+  int axis;
+  double at;
+  int side;
+  Vec<D> lo, hi;
+};
+
+template <int D>
+std::vector<Face<D>> axis_aligned_faces(const WallSpec<D>& w) {
+  std::vector<Face<D>> faces;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (w.type == WallSpec<D>::Type::BoxTank) {
+    for (int a = 0; a < D; ++a) {
+      for (int s : {+1, -1}) {
+        if (a == D - 1 && s < 0) continue;  // open at the top
+        Face<D> f{w.name, a, s > 0 ? w.min[a] : w.max[a], s, w.min, w.max};
+        faces.push_back(f);
+      }
+    }
+    return faces;
+  }
+  // Polylines: 2D points, or a 3D x-z profile extruded over y_range.
+  std::vector<Vec<2>> pts;
+  if constexpr (D == 2) {
+    for (const auto& p : w.points) pts.push_back(p);
+  } else {
+    pts = w.profile;
+  }
+  const std::size_t segments = pts.size() < 2 ? 0 : pts.size() - (w.closed ? 0 : 1);
+  for (std::size_t s = 0; s < segments; ++s) {
+    const Vec<2> p = pts[s], q = pts[(s + 1) % pts.size()];
+    const Vec<2> t = q - p;
+    const double len = t.norm();
+    if (len == 0.0) continue;
+    const Vec<2> left(-t.y() / len, t.x() / len);
+    const Vec<2> fluid = w.fluid_left ? left : Vec<2>(-left);
+    int axis2 = -1;  // in the 2D profile's coordinates
+    if (std::abs(fluid.x()) > 1.0 - 1e-9) axis2 = 0;
+    if (std::abs(fluid.y()) > 1.0 - 1e-9) axis2 = 1;
+    if (axis2 < 0) continue;
+    const int other2 = 1 - axis2;
+    Vec<D> lo = Vec<D>::Constant(-inf), hi = Vec<D>::Constant(inf);
+    const int axis = D == 2 ? axis2 : (axis2 == 0 ? 0 : 2);
+    const int other = D == 2 ? other2 : (other2 == 0 ? 0 : 2);
+    lo[other] = std::min(p[other2], q[other2]);
+    hi[other] = std::max(p[other2], q[other2]);
+    if constexpr (D == 3) {
+      lo[1] = w.y_range[0];
+      hi[1] = w.y_range[1];
+    }
+    faces.push_back(Face<D>{w.name, axis, p[axis2], fluid[axis2] > 0 ? +1 : -1, lo, hi});
+  }
+  return faces;
+}
+
+}  // namespace
+
+template <int D>
+std::vector<std::string> lattice_fit_warnings(const Scene<D>& scene) {
+  const auto& ps = scene.particles;
+  const double l0 = scene.spec.mps.spacing;
+  static const char* axes = "xyz";
+  std::vector<std::string> out;
+  for (const auto& wall : scene.spec.walls) {
+    for (const auto& f : axis_aligned_faces(wall)) {
+      // Along the face: the vertical for a side wall, x for a floor. Fluid touching the face over
+      // less than a few spacings of it (where a ramp meets the face) is shaped by the other wall.
+      const int along = f.axis == D - 1 ? 0 : D - 1;
+      double nearest = std::numeric_limits<double>::infinity();
+      double from = nearest, to = -nearest;
+      for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+        const double s = f.side * (ps.x[i][f.axis] - f.at);
+        if (s <= 0.0 || s >= 2.0 * l0) continue;
+        bool inside = true;
+        for (int a = 0; a < D; ++a) {
+          if (a != f.axis && (ps.x[i][a] < f.lo[a] || ps.x[i][a] > f.hi[a])) inside = false;
+        }
+        if (!inside) continue;
+        nearest = std::min(nearest, s);
+        from = std::min(from, ps.x[i][along]);
+        to = std::max(to, ps.x[i][along]);
+      }
+      if (!std::isfinite(nearest) || to - from < 4.0 * l0 || std::abs(nearest - 0.5 * l0) <= 0.05 * l0) continue;
+      out.push_back(fmt::format(
+          "wall '{}': the fluid's nearest particles lie {:.3g} l0 from its face at {} = {:g} m (0.5 l0 when the "
+          "lattice fits): the water {} when the run starts; make the distance between walls a whole number of "
+          "spacings, or move numerics.lattice_origin",
+          f.wall, nearest / l0, axes[f.axis], f.at,
+          nearest > 0.5 * l0 ? fmt::format("leaves a {:.2g} l0 gap there and slumps into it", nearest / l0 - 0.5)
+                             : "is packed against it"));
+    }
+  }
+  return out;
+}
+
+template std::vector<std::string> lattice_fit_warnings<2>(const Scene<2>&);
+template std::vector<std::string> lattice_fit_warnings<3>(const Scene<3>&);
+
+}  // namespace mpsdem
