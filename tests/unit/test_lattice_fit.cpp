@@ -31,36 +31,31 @@ interval = 0.1
   return lattice_fit_warnings(build_scene(read_case<2>(toml::parse(text))));
 }
 
-const std::string kTank = R"(
+// A tank `length` long, 0.2 m of water filling it.
+std::string tank(const std::string& length) {
+  return R"(
 [[walls]]
 name = "tank"
-points = [[0.0, 0.5], [0.0, 0.0], [0.4, 0.0], [0.4, 0.5]]
+points = [[0.0, 0.5], [0.0, 0.0], [)" + length + ", 0.0], [" + length + R"(, 0.5]]
 [[fluid_regions]]
 min = [0.0, 0.0]
-max = [0.4, 0.2]
+max = [)" + length + R"(, 0.2]
 )";
+}
 
-TEST(LatticeFit, ATankOfWholeSpacingsFits) { EXPECT_TRUE(warnings_2d(kTank, 0.01).empty()); }
+TEST(LatticeFit, ATankOfWholeSpacingsFits) { EXPECT_TRUE(warnings_2d(tank("0.4"), 0.01).empty()); }
 
 TEST(LatticeFit, AGapAtTheFarWallIsReported) {
   // 0.4 m at l0 = 0.015 m is 26.7 spacings: the last node, 0.0075 + 26 * 0.015 = 0.3975 m, lies
   // 0.17 l0 from the face at x = 0.4 m (packed against it). At l0 = 0.016 m (25 spacings) it fits.
-  const auto packed = warnings_2d(kTank, 0.015);
+  const auto packed = warnings_2d(tank("0.4"), 0.015);
   ASSERT_EQ(packed.size(), 1u);
   EXPECT_NE(packed[0].find("wall 'tank'"), std::string::npos) << packed[0];
   EXPECT_NE(packed[0].find("x = 0.4 m"), std::string::npos) << packed[0];
   EXPECT_NE(packed[0].find("packed"), std::string::npos) << packed[0];
-  EXPECT_TRUE(warnings_2d(kTank, 0.016).empty());
+  EXPECT_TRUE(warnings_2d(tank("0.4"), 0.016).empty());
   // Half a spacing too long: a gap of 0.5 l0.
-  const std::string longer = R"(
-[[walls]]
-name = "tank"
-points = [[0.0, 0.5], [0.0, 0.0], [0.405, 0.0], [0.405, 0.5]]
-[[fluid_regions]]
-min = [0.0, 0.0]
-max = [0.405, 0.2]
-)";
-  const auto gap = warnings_2d(longer, 0.01);
+  const auto gap = warnings_2d(tank("0.405"), 0.01);
   ASSERT_EQ(gap.size(), 1u);
   EXPECT_NE(gap[0].find("0.5 l0 gap"), std::string::npos) << gap[0];
 }
