@@ -17,9 +17,7 @@ Vec<D> asymmetry(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel&
   for (std::uint32_t j : nl.of(i)) {
     const Vec<D> rij = ps.x[j] - ps.x[i];
     const double d = rij.norm();
-    const double wij = w(d);
-    if (wij == 0.0) continue;
-    f -= rij / d * wij;
+    f -= rij / d * w(d);  // 0 beyond re: no branch (kernel.hpp)
   }
   return f;
 }

@@ -53,8 +53,7 @@ void gradient(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& w,
       if (!from.has(ps.kind[j])) continue;
       const Vec<D> rij = ps.x[j] - ps.x[i];
       const double d2 = rij.squaredNorm();
-      const double wij = w(std::sqrt(d2));
-      if (wij == 0.0) continue;
+      const double wij = w(std::sqrt(d2));  // 0 beyond re: no branch (kernel.hpp)
       g += (phi[j] + phi[i]) / d2 * wij * rij;
     }
     out[i] = c * g;
@@ -73,8 +72,7 @@ void divergence(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& 
       if (!from.has(ps.kind[j])) continue;
       const Vec<D> rij = ps.x[j] - ps.x[i];
       const double d2 = rij.squaredNorm();
-      const double wij = w(std::sqrt(d2));
-      if (wij == 0.0) continue;
+      const double wij = w(std::sqrt(d2));  // 0 beyond re: no branch (kernel.hpp)
       s += (u[j] - u[i]).dot(rij) / d2 * wij;
     }
     out[i] = c * s;
@@ -93,8 +91,7 @@ void laplacian(const ParticleSet<D>& ps, const Neighbors& nbrs, const Kernel& w,
     T s = phi[i] - phi[i];  // zero of the right type and size
     nbrs.visit(i, [&](std::uint32_t j) {
       if (!from.has(ps.kind[j])) return;
-      const double wij = w((ps.x[j] - ps.x[i]).norm());
-      if (wij != 0.0) s += (phi[j] - phi[i]) * wij;
+      s += (phi[j] - phi[i]) * w((ps.x[j] - ps.x[i]).norm());  // 0 beyond re: no branch
     });
     out[i] = c * s;
   }

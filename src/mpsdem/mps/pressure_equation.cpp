@@ -104,7 +104,7 @@ void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl,
     const std::size_t i = sys.particle_of[r];
     std::size_t count = ps.is_fluid(i) ? 1 : 0;
     for (std::uint32_t j : nl.of(i)) {
-      if (ps.is_fluid(j) && (ps.x[j] - ps.x[i]).norm() < w.re) ++count;
+      count += static_cast<std::size_t>(ps.is_fluid(j) & (w((ps.x[j] - ps.x[i]).norm()) > 0.0));
     }
     op.offsets[r + 1] = count;
   }
@@ -116,20 +116,22 @@ void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl,
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = sys.particle_of[r];
     std::size_t k = op.offsets[r];
+    const std::size_t end = op.offsets[r + 1];
     Vec<D> self = Vec<D>::Zero();
     std::size_t self_pos = ps.is_fluid(i) ? k++ : 0;
     for (std::uint32_t j : nl.of(i)) {
       const Vec<D> rij = ps.x[j] - ps.x[i];
       const double d2 = rij.squaredNorm();
       const double wij = w(std::sqrt(d2));
-      if (wij == 0.0) continue;
       const Vec<D> e = (c * wij / d2) * rij;
-      self -= e;  // the -u_i part sums over neighbours of every kind
-      if (ps.is_fluid(j)) {
+      self -= e;  // the -u_i part sums over neighbours of every kind (0 beyond re)
+      // Written in place and kept only for a fluid neighbour inside re (no branch on the
+      // distance; the count pass above made room for exactly those).
+      if (k < end) {
         op.fluid[k] = j;
         op.coef[k] = e;
-        ++k;
       }
+      k += static_cast<std::size_t>(ps.is_fluid(j) & (wij > 0.0));
     }
     if (ps.is_fluid(i)) {
       op.fluid[self_pos] = static_cast<std::uint32_t>(i);
@@ -397,7 +399,7 @@ void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& nea
     int count = 1;
     if (unknown(i)) {
       for (std::uint32_t j : near.of(i)) {
-        count += unknown(j) && (ps.x[j] - ps.x[i]).squaredNorm() < w.re * w.re;
+        count += unknown(j) & ((ps.x[j] - ps.x[i]).squaredNorm() < w.re * w.re);
       }
     }
     outer[k + 1] = count;
@@ -419,12 +421,13 @@ void assemble_compact_operator(const ParticleSet<D>& ps, const NeighborList& nea
       for (std::uint32_t j : near.of(i)) {
         if (ps.kind[j] == Kind::Dummy) continue;
         const double d2 = (ps.x[j] - ps.x[i]).squaredNorm();
-        if (d2 >= w.re * w.re) continue;
-        const double wij = w(std::sqrt(d2));
+        const double wij = w(std::sqrt(d2));  // 0 from re on
         diag += wij;  // neighbours at p = 0 or prescribed: Dirichlet, on the diagonal only
-        if (!unknown(j)) continue;
+        // Written in place, kept (pos advanced) for an unknown inside re: no branch on the
+        // distance, and within the row (its diagonal's place comes after the kept entries).
         cols[pos] = sys.slot_of[j];
-        vals[pos++] = -c * wij;
+        vals[pos] = -c * wij;
+        pos += unknown(j) & (d2 < w.re * w.re);
       }
       diag = diag > 0.0 ? c * diag : 1.0;  // an unknown without neighbours: any positive value
     }
@@ -456,12 +459,30 @@ void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd
   const std::size_t nf = op.x_offsets.size() - 1;
   const std::size_t fb = sys.fluid_begin;
   // g = D^T x over the unknown rows: the (negative) pressure gradient at every fluid particle.
+  // column_sum's sum, with x gathered by particle first (0 off the unknowns): the same terms in
+  // the same order, each term of a particle that is not an unknown now an exact 0.
+  const std::size_t n = sys.row_of.size();
+  auto& xp = sys.x_by_particle;
+  xp.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t r = sys.row_of[i];
+    xp[i] = r >= 0 && static_cast<std::size_t>(r) < rows ? x[sys.slot_of[i]] : 0.0;
+  }
   scratch.resize(nf);
 #pragma omp parallel for schedule(static)
   for (std::size_t f = 0; f < nf; ++f) {
-    scratch[f] = column_sum(
-        sys, f, [&](std::size_t r) { return r < rows; },
-        [&](std::size_t r) { return x[sys.slot_of[sys.particle_of[r]]]; });
+    const std::size_t i = fb + f;
+    const std::int32_t rf = sys.row_of[i];
+    Vec<D> g = Vec<D>::Zero();
+    if (rf >= 0) {  // row f: its own entry first (build_divergence_operator), then -coef(f, k)
+      const auto r = static_cast<std::size_t>(rf);
+      const std::size_t first = op.offsets[r];
+      g += xp[i] * op.coef[first];
+      for (std::size_t q = first + 1; q < op.offsets[r + 1]; ++q) g -= xp[op.fluid[q]] * op.coef[q];
+    }
+    for (std::size_t q = op.x_offsets[f]; q < op.x_offsets[f + 1]; ++q) g += xp[sys.particle_of[op.x_row[q]]] * op.x_coef[q];
+    scratch[f] = g;
   }
   // The stabiliser is beta / (1 + beta) of the compact operator on the unknowns' rows (its
   // product in the same pass).

@@ -58,12 +58,25 @@ class NeighborSearch {
     // the build positions).
     Within(const NeighborSearch& s, const std::vector<Vec<D>>& x, double radius, double margin)
         : s_(s), x_(x), r2_(radius * radius), reach_(radius + margin) {}
+    // In two passes: the cells' candidates inside the radius are gathered first, each written
+    // and kept by advancing the count (no branch: in a disordered arrangement whether a
+    // candidate lies inside is a coin toss the CPU mispredicts), then f runs over them. The
+    // gathered indices are one buffer per thread: f must not call visit itself.
     template <class F>
     void visit(std::size_t i, F&& f) const {
+      thread_local std::vector<std::uint32_t> kept;
+      std::size_t m = 0;
       const Vec<D>& xi = x_[i];
-      s_.visit_cells(i, reach_, [&](std::uint32_t j) {
-        if (j != i && (x_[j] - xi).squaredNorm() < r2_) f(j);
+      s_.visit_cell_runs(i, reach_, [&](const std::uint32_t* first, const std::uint32_t* last) {
+        const std::size_t need = m + static_cast<std::size_t>(last - first);
+        if (kept.size() < need) kept.resize(2 * need);
+        for (const std::uint32_t* p = first; p != last; ++p) {
+          const std::uint32_t j = *p;
+          kept[m] = j;
+          m += static_cast<std::size_t>((j != i) & ((x_[j] - xi).squaredNorm() < r2_));
+        }
       });
+      for (std::size_t k = 0; k < m; ++k) f(kept[k]);
     }
 
    private:
@@ -109,12 +122,13 @@ class NeighborSearch {
   // particles than 3^D cells of r^D (in 2D 110 against 160 candidates per particle, in 3D 560
   // against 970).
   double cell_size() const { return 0.5 * radius(); }
-  // f(j) for every particle j (i included) in the cells at the last build that the box of
+  // Every particle (i included) in the cells at the last build that the box of
   // half-width `reach` (<= radius()) around i's position then overlaps: a shorter radius than the
   // cutoff (the stored list's) visits 3^D or 4^D cells, not 5^D. (Cutting each row to the ball
   // as well costs more in square roots than it saves at the Laplacian's radius.)
+  // The particles come as runs f(first, last) of indices: a row of cells along x is one run.
   template <class F>
-  void visit_cells(std::size_t i, double reach, F&& f) const {
+  void visit_cell_runs(std::size_t i, double reach, F&& f) const {
     const Vec<D>& xb = x_at_build_[i];
     const double h = cell_size();
     reach += 1e-9 * h;  // cell bounds in floating point: never cut a particle off by rounding
@@ -128,7 +142,7 @@ class NeighborSearch {
     const std::size_t row_cells = static_cast<std::size_t>(hi_c[0] - lo_c[0]) + 1;
     while (true) {
       const std::size_t first = linear(k);
-      for (std::uint32_t s = cell_start_[first]; s < cell_start_[first + row_cells]; ++s) f(sorted_[s]);
+      f(sorted_.data() + cell_start_[first], sorted_.data() + cell_start_[first + row_cells]);
       int d = 1;
       while (d < D && ++k[d] > hi_c[d]) {
         k[d] = lo_c[d];
