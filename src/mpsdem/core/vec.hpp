@@ -35,6 +35,12 @@ inline double cross(const Vec<2>& a, const Vec<2>& b) { return a.x() * b.y() - a
 inline Vec<3> cross(const Vec<3>& a, const Vec<3>& b) { return a.cross(b); }
 inline Vec<2> cross(double w, const Vec<2>& r) { return Vec<2>(-w * r.y(), w * r.x()); }
 
+// Whether x lies in the closed box [lo, hi] (componentwise).
+template <int D>
+bool in_box(const Vec<D>& x, const Vec<D>& lo, const Vec<D>& hi) {
+  return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
+}
+
 // Magnitude of an angular velocity (2D: the z component's absolute value).
 inline double angular_norm(double w) { return w < 0.0 ? -w : w; }
 inline double angular_norm(const Vec<3>& w) { return w.norm(); }

@@ -8,15 +8,6 @@
 
 namespace mpsdem {
 
-namespace {
-
-template <int D>
-bool in_box(const Vec<D>& x, const Vec<D>& lo, const Vec<D>& hi) {
-  return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
-}
-
-}  // namespace
-
 template <int D>
 double probe_pressure(const ParticleSet<D>& ps, const Vec<D>& point, double radius) {
   const Kernel w{radius};

@@ -502,7 +502,7 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
     const auto& pr = spec.probes[k];
     if (pr.wall < 0 || !pr.in_box) continue;
     const bool any = std::any_of(kept.begin(), kept.end(), [&](const SolidPoint<D>& p) {
-      return p.source == pr.wall && (p.x.array() >= pr.box_min.array()).all() && (p.x.array() <= pr.box_max.array()).all();
+      return p.source == pr.wall && in_box(p.x, pr.box_min, pr.box_max);
     });
     if (!any) {
       throw InputError(fmt::format("probes[{}].min", k),
