@@ -11,7 +11,8 @@ enum class Phase : int {
   Explicit,       // viscosity + gravity prediction
   DensitySurface, // number density and free-surface detection
   PpeAssembly,    // divergence + matrix assembly
-  PpeSolve,
+  PpeSetup,       // the solver's preconditioner setup (AMG hierarchy), on the steps that rebuild it
+  PpeSolve,       // the iterations
   Correction,     // pressure gradient and update
   Bodies,         // hydrodynamic loads, DEM sub-steps, placing body particles
   Output,
@@ -19,7 +20,7 @@ enum class Phase : int {
 };
 
 inline constexpr std::array<std::string_view, static_cast<int>(Phase::Count)> kPhaseNames = {
-    "neighbors", "explicit", "density_surface", "ppe_assembly", "ppe_solve", "correction",
+    "neighbors", "explicit", "density_surface", "ppe_assembly", "ppe_setup", "ppe_solve", "correction",
     "bodies", "output"};
 
 class PhaseTimer {

@@ -92,7 +92,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     if (solver_->uses_compact_operator()) assemble_compact_operator(ps, near, params_, system_);
   }
   {
-    auto t = timer.scope(Phase::PpeSolve);
+    const auto solve_start = PhaseTimer::Clock::now();
     PressureOperatorView op;
     op.size = system_.b.size();
     op.compact = solver_->uses_compact_operator() ? &system_.compact : nullptr;
@@ -108,6 +108,9 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
       };
     }
     stats.solve = solver_->solve(op, system_.b, system_.x);
+    const double solve_seconds = std::chrono::duration<double>(PhaseTimer::Clock::now() - solve_start).count();
+    timer.add(Phase::PpeSetup, stats.solve.setup_seconds);
+    timer.add(Phase::PpeSolve, solve_seconds - stats.solve.setup_seconds);
     stats.unknowns = system_.unknowns;
     if (!stats.solve.converged) {
       throw SimulationFault(

@@ -9,6 +9,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <memory>
 
@@ -96,7 +97,10 @@ HYPRE_Solver create_amg() {
   HYPRE_Solver amg = nullptr;
   HYPRE_BoomerAMGCreate(&amg);
   HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
-  HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
+  // extended+e through matrix-matrix products: the same CG iterations as extended+i (6) on the
+  // Heinrich slide and the dam break (10.6 / 11.7 against 10.6 / 11.6 per step), in half its
+  // setup time (docs/performance.md, 2026-12-18, sixth session).
+  HYPRE_BoomerAMGSetInterpType(amg, 18);
   HYPRE_BoomerAMGSetPMaxElmts(amg, 3);     // 11.3 CG iterations per step on the 20k dam break (4: 12.2), a smaller hierarchy
   HYPRE_BoomerAMGSetAggNumLevels(amg, 0);  // no aggressive coarsening: 11-12 CG iterations, not 21 (a bigger hierarchy)
   HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
@@ -149,6 +153,10 @@ class AmgHierarchy {
 
 bool converged(double residual, double tolerance) { return residual <= tolerance * 1.0001; }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // What both AMG solvers share: the stopping rule and the reused hierarchy.
 class AmgSolver : public PressureSolver {
  public:
@@ -198,7 +206,9 @@ class HypreAmgCg final : public AmgSolver {
                           rebuild ? reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup)
                                   : reinterpret_cast<HYPRE_PtrToSolverFcn>(skip_setup),
                           amg_.get());
+      const auto setup_start = std::chrono::steady_clock::now();
       HYPRE_ParCSRPCGSetup(pcg, par_a, pb, px);  // HYPRE_ParCSRMatrix is hypre_ParCSRMatrix*, likewise the vectors
+      s.setup_seconds += seconds_since(setup_start);
       const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, par_a, pb, px);
       HYPRE_Int its = 0;
       HYPRE_Real rel = 0.0;
@@ -323,12 +333,14 @@ class CompactAmgCg final : public AmgSolver {
     const Eigen::VectorXd guess = x;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (rebuild) {
+        const auto setup_start = std::chrono::steady_clock::now();
         cycle_ = MultigridCycle();  // the last hierarchy's memory free for the new one
         if (op.sparsified) op.sparsified(finest_);
         hypre = std::make_unique<HypreOperands>(finest, b);
         HYPRE_BoomerAMGSetup(amg_.fresh(n), hypre->matrix, hypre->r, hypre->z);
         cycle_ = copy_hierarchy(amg_.get(), true);
         if (!cycle_.empty()) amg_.discard();  // our copy is all the solves need
+        s.setup_seconds += seconds_since(setup_start);
       }
       if (cycle_.empty() && !hypre) hypre = std::make_unique<HypreOperands>(finest, b);
       x = guess;

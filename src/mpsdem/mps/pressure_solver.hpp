@@ -14,6 +14,7 @@ struct SolveStats {
   int iterations = 0;
   double residual = 0.0;  // relative: |b - Ax| / |b|
   bool converged = false;
+  double setup_seconds = 0.0;  // of the solve's wall time, building the preconditioner (AMG setup)
 };
 
 // The symmetric positive definite A of a solve: as a matrix when it was assembled, always as a
