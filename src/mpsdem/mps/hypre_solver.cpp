@@ -208,7 +208,7 @@ class HypreAmgCg final : public AmgSolver {
                           amg_.get());
       const auto setup_start = std::chrono::steady_clock::now();
       HYPRE_ParCSRPCGSetup(pcg, par_a, pb, px);  // HYPRE_ParCSRMatrix is hypre_ParCSRMatrix*, likewise the vectors
-      s.setup_seconds += seconds_since(setup_start);
+      if (rebuild) s.setup_seconds += seconds_since(setup_start);  // else skip_setup: nothing built
       const HYPRE_Int err = HYPRE_ParCSRPCGSolve(pcg, par_a, pb, px);
       HYPRE_Int its = 0;
       HYPRE_Real rel = 0.0;
