@@ -27,6 +27,10 @@ struct MpsParameters {
   // > 0: gamma holds at dt = spacing / gamma_speed and scales as dt^2 at other steps, so that the
   // stiffness of the density correction (gamma l0^2 / dt^2) does not depend on dt (theory.md).
   double gamma_speed = 0.0;        // [m/s]
+  // The density term's weight where n < n0, as a fraction of its weight where n > n0: where the
+  // particles cannot reach n0 (the layer under a rising body, the layers below a free surface)
+  // the full term turns their deficit into a lasting suction (theory.md). 1 = the paper's.
+  double expansion_weight = 1.0;
   double surface_density = 0.80;   // n/n0 below this: free surface
   double surface_check = 0.97;     // n/n0 below this: free surface if |F| > asymmetry * |F0|
   double surface_asymmetry = 0.9;

@@ -266,7 +266,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   sys.identity_diagonal = identity_diagonal(params);
   sys.b.resize(static_cast<Eigen::Index>(slots));
   sys.x.resize(static_cast<Eigen::Index>(slots));
-  const PressureSource src{params.density, dt, params.gamma_at(dt), params.n0()};
+  const PressureSource src{params.density, dt, params.gamma_at(dt), params.n0(), params.expansion_weight};
   if (!with_matrix) {
     sys.a = CsrMatrix();  // not kept: its memory is most of the solver's
     assemble_right_hand_side(ps, near, w_lap, c_lap, src, divergence, sys);

@@ -68,12 +68,15 @@ struct PressureSource {
   double dt;
   double gamma;    // eq. 8 blend
   double n0;       // at the number-density radius
+  double expansion_weight = 1.0;  // the density term's weight where n < n0 (1: the paper's)
 };
 
-// The right-hand side of eq. 8 at one particle [Pa/m^2].
+// The right-hand side of eq. 8 at one particle [Pa/m^2]. Where the number density is below n0
+// the density term is weighted by expansion_weight (MpsParameters, docs/theory.md).
 inline double mixed_source(const PressureSource& s, double div_u, double n) {
+  const double deviation = n >= s.n0 ? n - s.n0 : s.expansion_weight * (n - s.n0);
   return (1.0 - s.gamma) * s.density / s.dt * div_u -
-         s.gamma * s.density / (s.dt * s.dt) * (n - s.n0) / s.n0;
+         s.gamma * s.density / (s.dt * s.dt) * deviation / s.n0;
 }
 
 // divergence: <div u*>_i of eq. 5 for every particle; ps.n and ps.surface at the predicted

@@ -335,7 +335,9 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   j["mps"] = {{"spacing_m", m.spacing}, {"re_density", m.re_density}, {"re_laplacian", m.re_laplacian},
               {"n0", m.density_constants.n0}, {"n0_laplacian", m.laplacian_constants.n0},
               {"lambda_m2", m.laplacian_constants.lambda}, {"f0", m.density_constants.f0},
-              {"gamma", m.gamma}, {"gamma_speed_m_s", m.gamma_speed}};
+              {"gamma", m.gamma}, {"gamma_speed_m_s", m.gamma_speed},
+              {"expansion_weight", m.expansion_weight},
+              {"surface_pressure", m.surface_pressure_hydrostatic ? "hydrostatic" : "zero"}};
   j["solver"] = {{"name", m.pressure_solver}, {"tolerance", m.solver_tolerance},
                  {"amg_reuse", m.amg_reuse},
                  {"amg_matrix", m.amg_on_sparsified ? "sparsified" : "compact"},

@@ -137,6 +137,10 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   if (!(m.gamma_speed >= 0.0 && m.gamma_speed <= 1e6)) {
     t.fail("gamma_speed", fmt::format("must be in [0, 1e6] m/s; 0 = gamma per step as in the paper (got {})", m.gamma_speed));
   }
+  m.expansion_weight = t.number("expansion_weight", m.expansion_weight);
+  if (!(m.expansion_weight >= 0.0 && m.expansion_weight <= 1.0)) {
+    t.fail("expansion_weight", fmt::format("must be in [0, 1]; 1 = the paper's symmetric density term (got {})", m.expansion_weight));
+  }
   m.pressure_operator = t.choice("pressure_operator", {"consistent", "laplacian"}, "consistent") == "consistent"
                             ? PressureOperator::Consistent
                             : PressureOperator::Laplacian;
