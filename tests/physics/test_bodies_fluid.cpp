@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "support/reference.hpp"
 #include "support/block_on_floor.hpp"
@@ -79,6 +82,42 @@ TEST(BlockOnFloor, LighterThanWaterRises) {
   const double rise = sim.bodies()[0].state.position.y() - y0;
   std::printf("block of density 900 on the floor: rose %.4f m in 0.4 s\n", rise);
   EXPECT_GT(rise, sim.spec().mps.spacing);
+}
+
+// Qiu et al. (2017): a block of density 800.52 released on the floor rises and floats. The
+// case weakens the density term's pull where the particles spread (the layer opening under the
+// block) and puts the surface's condition at the surface (cases/floating_block/qiu2017.toml).
+TEST(Flotation, Qiu2017RisingBlock) {
+  auto sim = testing::load_simulation<2>("floating_block", {}, "qiu2017.toml");
+  const double l0 = sim.spec().mps.spacing;
+  std::vector<double> t, y;
+  testing::run_until(sim, 1.5, [&](const Simulation<2>& s) {
+    t.push_back(s.time());
+    y.push_back(s.bodies()[0].state.position.y());
+  });
+  double mean = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] > 1.2) mean += y[k], ++n;
+  }
+  mean /= n;
+  const auto ref = testing::read_reference("floating_block", "qiu2017_floating_block_rising_ycm.csv");
+  const auto sim_peaks = testing::local_maxima(t, y, 0.1);
+  const auto ref_peaks = testing::local_maxima(ref.column("t"), ref.column("y_cm"), 0.1);
+  auto describe = [](const std::vector<std::pair<double, double>>& peaks) {
+    if (peaks.empty()) return std::string("no maximum");
+    std::string s = "first maximum " + std::to_string(peaks[0].second) + " m at " + std::to_string(peaks[0].first) + " s";
+    if (peaks.size() > 1) {
+      s += ", period " + std::to_string((peaks.back().first - peaks[0].first) / static_cast<double>(peaks.size() - 1)) + " s";
+    }
+    return s;
+  };
+  std::printf("Qiu 2017: equilibrium y_cm %.4f m (expected 0.0448, %+.2f l0; 0.0432 in this closed tank); "
+              "simulated: %s; digitised: %s\n",
+              mean, (mean - 0.0448) / l0, describe(sim_peaks).c_str(), describe(ref_peaks).c_str());
+  // The reference's 0.0448 m keeps the water level at 0.052 m; with the water volume conserved in
+  // this 2D tank the level drops as the block surfaces, and the equilibrium is 0.0432 m.
+  EXPECT_NEAR(mean, 0.0448, testing::tolerance("floating_block", "qiu_equilibrium") * l0);
 }
 
 }  // namespace

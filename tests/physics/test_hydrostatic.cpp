@@ -141,20 +141,16 @@ TEST(Hydrostatic, Box3D) {
   const auto r = run_hydrostatic<3>("hydrostatic_3d", 0.1, 0.1, {});
   std::printf("hydrostatic 3D: floor p / rho g H = %.4f, profile L2 = %.4f (per particle %.4f), floor noise = %.4f\n",
               r.floor_ratio, r.profile_l2, r.particle_l2, r.noise);
-  // Targets 2 % and 3 %; measured +0.03 % and 5.4 % at 10 layers (the p = 0 top layer alone is
-  // 2.8 %; layered errors below it, docs/validation.md): the profile held at the looser guard
-  // until the 3D operator improves.
+  // The case puts the surface's pressure at the surface and weakens the density term's pull on
+  // the under-filled layers below it (case.toml; docs/validation.md has the paper's settings too).
   EXPECT_NEAR(r.floor_ratio, 1.0, testing::tolerance("hydrostatic_3d", "floor_pressure"));
-  EXPECT_LT(r.profile_l2, testing::tolerance("hydrostatic_3d", "profile", "guard"));
+  EXPECT_LT(r.profile_l2, testing::tolerance("hydrostatic_3d", "profile"));
   std::printf("hydrostatic 3D: wall-force probe: side wall / (rho g H^2 w / 2) = %.4f, tank's vertical / weight = %.4f\n",
               r.side_force_ratio, r.total_force_ratio);
-  // Target 1 %: measured -3.1 %, the profile's error above (the total is exact), held at the guard.
-  EXPECT_NEAR(r.side_force_ratio, 1.0, testing::tolerance("hydrostatic_3d", "side_wall_force", "guard"));
+  EXPECT_NEAR(r.side_force_ratio, 1.0, testing::tolerance("hydrostatic_3d", "side_wall_force"));
   EXPECT_NEAR(r.total_force_ratio, 1.0, testing::tolerance("hydrostatic_3d", "total_wall_force"));
-  // Target: no centre on or past a wall; a surface-layer particle reaches the wall line in the
-  // last 0.05 s (docs/validation.md), so the default suite holds it at the wall particles' layer.
   std::printf("hydrostatic 3D: deepest centre past a wall %+.4f l0\n", r.penetration);
-  EXPECT_LT(r.penetration, testing::tolerance("hydrostatic_3d", "wall_penetration", "guard"));
+  EXPECT_LT(r.penetration, testing::tolerance("hydrostatic_3d", "wall_penetration"));
   EXPECT_FALSE(r.false_surface);
   EXPECT_EQ(r.fluid_start, r.fluid_end);
   EXPECT_EQ(r.wall_corrections, 0u);

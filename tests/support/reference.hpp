@@ -5,7 +5,9 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -68,6 +70,23 @@ inline double interpolate(const std::vector<double>& x, const std::vector<double
   while (x[k] < xq) ++k;
   const double s = (xq - x[k - 1]) / (x[k] - x[k - 1]);
   return y[k - 1] + s * (y[k] - y[k - 1]);
+}
+
+// The points of y(x) (x ascending) that are the highest within +-window of x, at least a window
+// from either end: the maxima of an oscillation, without the step-to-step wiggles of a sampled run.
+inline std::vector<std::pair<double, double>> local_maxima(const std::vector<double>& x, const std::vector<double>& y,
+                                                           double window) {
+  std::vector<std::pair<double, double>> peaks;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (x[k] - x.front() < window || x.back() - x[k] < window) continue;
+    bool highest = true;
+    for (std::size_t j = 0; j < x.size() && highest; ++j) {
+      if (j == k || std::abs(x[j] - x[k]) > window) continue;
+      highest = j < k ? y[k] > y[j] : y[k] >= y[j];  // of equal values, the first
+    }
+    if (highest) peaks.emplace_back(x[k], y[k]);
+  }
+  return peaks;
 }
 
 }  // namespace mpsdem::testing
