@@ -54,6 +54,29 @@ def peak(t, y, window=None):
     return float(y[k]), float(t[k])
 
 
+def local_maxima(t, y, window):
+    """[(time, value)] of the samples that are the highest within +-window of their time and at
+    least a window from either end (of equal values, the first): the crests of an oscillation
+    without the step-to-step wiggles of a sampled run. The C++ tests' testing::local_maxima."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    out = []
+    for k in range(len(t)):
+        if t[k] - t[0] < window or t[-1] - t[k] < window:
+            continue
+        near = np.abs(t - t[k]) <= window
+        before, after = near & (np.arange(len(t)) < k), near & (np.arange(len(t)) > k)
+        if np.all(y[k] > y[before]) and np.all(y[k] >= y[after]):
+            out.append((float(t[k]), float(y[k])))
+    return out
+
+
+def mean_period(maxima):
+    """Mean time between successive maxima of local_maxima; NaN with fewer than two."""
+    if len(maxima) < 2:
+        return float("nan")
+    return (maxima[-1][0] - maxima[0][0]) / (len(maxima) - 1)
+
+
 def surface_rms(x_sim, eta_sim, x_ref, eta_ref):
     """RMS over x of the simulated free-surface elevation against a reference profile, both on
     their own x; compared where both exist (NaN gaps in the simulation are skipped)."""

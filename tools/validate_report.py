@@ -5,7 +5,7 @@ validation/report/README.md with figures (scripts/validate is the entry point).
     /usr/bin/python3 tools/validate_report.py [--quick] [--jobs 2] [--mpsdem build/mpsdem]
 
 --quick: the spacings of the test suite (about 15 minutes on 2 cores). Without it, also the
-paper-resolution Heinrich runs, the Qiu block and the time-step study (about 75 minutes on 2 cores).
+paper-resolution Heinrich runs and the time-step study (about 75 minutes on 2 cores).
 --convergence: only the spacing convergence study, into validation/report/convergence (its finest
 spacing takes many hours). Every case runs on one thread, --jobs at a time; each section lists the
 exact command that reproduces it.
@@ -25,7 +25,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from mpsdem_csv import comments, read_csv  # noqa: E402
-from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, peak, richardson  # noqa: E402
+from mpsdem_metrics import curve_errors, first_crossing, fit_slide_model, local_maxima, mean_period, peak, richardson  # noqa: E402
 from mpsdem_plot import free_surface_profile, nearest_frames, release_time  # noqa: E402
 from mpsdem_vtk import KIND_FLUID, KIND_WALL, read_vtp, series_files  # noqa: E402
 
@@ -338,9 +338,15 @@ def qiu(run, out):
     tol = tolerance("floating_block", "qiu_equilibrium") * l0
     s.check("equilibrium centre height (mean, t > 1.2 s)", f"{mean:.4f} m ({(mean - 0.0448) / l0:+.2f} l0)",
             f"0.0448 m +- {tol:g}", abs(mean - 0.0448) <= tol)
-    r_top, r_t_top = peak(r["t"], r["y_cm"])
-    s.check("first overshoot: highest centre height, time", f"{top:.4f} m at {t_top:.2f} s",
-            f"digitised: {r_top:.4f} m at {r_t_top:.2f} s", None)
+    sim_max, ref_max = local_maxima(b["time"], b["y_m"], 0.1), local_maxima(r["t"], r["y_cm"], 0.1)
+
+    def first(m):
+        return f"{m[0][1]:.4f} m at {m[0][0]:.2f} s" if m else "none"
+    s.check("first overshoot: first maximum of the centre height, time", first(sim_max),
+            f"digitised: {first(ref_max)}", None)
+    s.check("period between maxima", f"{mean_period(sim_max):.3f} s ({len(sim_max)} maxima)",
+            f"digitised: {mean_period(ref_max):.3f} s ({len(ref_max)} maxima)", None)
+    s.check("highest centre height, time", f"{top:.4f} m at {t_top:.2f} s", "", None)
     e = curve_errors(b["time"], b["y_m"], r["t"], r["y_cm"], relative=False)
     s.check("RMS difference from the digitised curve", f"{1000 * e['rms']:.2f} mm", "", None)
 
@@ -1030,11 +1036,11 @@ def main():
     runs["two_slides"] = Run("two_slides", "two_slides/case.toml", HEINRICH_COARSE + ["time.end=2.0"], run_root)
     runs["wavemaker"] = Run("wavemaker", "piston_wavemaker/case.toml", ["time.end=5.0"], run_root)
     runs["standing_wave"] = Run("standing_wave", "standing_wave/case.toml", [], run_root)
+    runs["qiu"] = Run("qiu", "floating_block/qiu2017.toml", [], run_root)
     if not args.quick:
         for dt in STUDY_STEPS:
             runs[f"sub_0.02_dt{dt}"] = Run(f"sub_0.02_dt{dt}", "heinrich_submarine/case.toml",
                                            ["numerics.spacing=0.02", f"time.dt={dt}", "time.end=1.0"], run_root)
-        runs["qiu"] = Run("qiu", "floating_block/qiu2017.toml", [], run_root)
         # Ended where the coarse run ends (1.8 s after the release): the wedge lands at ~1.3 s and
         # then slides on along the floor for a few tenths of a second before it is at rest.
         runs["sub_0.01"] = Run("sub_0.01", "heinrich_submarine/case.toml", ["time.end=2.0"], run_root)
@@ -1090,14 +1096,14 @@ def main():
         lambda: two_slides(runs["two_slides"], out, 0.02),
         lambda: wavemaker(runs["wavemaker"], out),
         lambda: standing_wave(runs["standing_wave"], out),
+        lambda: qiu(runs["qiu"], out),
     ]
     if convergence:
         builders += [lambda: slide_convergence([convergence[f"conv_sub_{h:g}"] for h in CONVERGENCE_SLIDE], out),
                      lambda: dam_break_convergence([convergence[f"conv_dam_{h:g}"] for h in CONVERGENCE_DAM_BREAK],
                                                    out)]
     if not args.quick and not args.convergence:
-        builders += [lambda: qiu(runs["qiu"], out),
-                     lambda: heinrich(runs["sub_0.01"], out, "submarine", 0.49, 0.27, 0.01),
+        builders += [lambda: heinrich(runs["sub_0.01"], out, "submarine", 0.49, 0.27, 0.01),
                      lambda: heinrich(runs["sub_0.01_cfl"], out, "submarine", 0.49, 0.27, 0.01, "_cfl"),
                      lambda: step_comparison(runs["sub_0.01"], runs["sub_0.01_cfl"], out),
                      lambda: step_study([("CFL 0.2, dt <= 5e-4 s", runs["sub_0.02"])] +

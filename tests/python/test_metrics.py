@@ -6,7 +6,7 @@ import unittest
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
-from mpsdem_metrics import (curve_errors, first_crossing, fit_slide_model, peak, richardson, slide_model,  # noqa: E402
+from mpsdem_metrics import (curve_errors, first_crossing, fit_slide_model, local_maxima, mean_period, peak, richardson, slide_model,  # noqa: E402
                             surface_rms)
 
 
@@ -51,6 +51,17 @@ class Events(unittest.TestCase):
         self.assertAlmostEqual(tp, 0.3, places=6)
         v, tp = peak(t, y, window=(0.6, 1.0))
         self.assertAlmostEqual(tp, 0.8, places=6)
+
+    def test_local_maxima_of_a_noisy_damped_oscillation(self):
+        t = np.linspace(0, 2, 4001)
+        rng = np.random.default_rng(1)
+        y = 0.04 + 0.005 * np.exp(-t) * np.cos(2 * np.pi * t / 0.4) + 1e-5 * rng.standard_normal(len(t))
+        m = local_maxima(t, y, 0.05)
+        self.assertEqual(len(m), 4)  # crests at 0.4, 0.8, 1.2, 1.6 (0 and 2.0 are within a window of the ends)
+        for (tc, _), expect in zip(m, (0.4, 0.8, 1.2, 1.6)):
+            self.assertAlmostEqual(tc, expect, delta=0.02)  # the damping and the noise move a crest by < 0.015 s
+        self.assertAlmostEqual(mean_period(m), 0.4, delta=0.005)
+        self.assertTrue(np.isnan(mean_period(m[:1])))
 
     def test_surface_rms(self):
         x = np.linspace(0, 4, 81)
