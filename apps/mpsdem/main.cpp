@@ -49,6 +49,10 @@ void print_summary(const Scene<D>& scene) {
     fmt::print("            gamma_speed = {} m/s: gamma holds at dt = {:.3g} s, {:.3g} at dt = {:.3g} s\n", m.gamma_speed,
                m.spacing / m.gamma_speed, m.gamma_at(dt), dt);
   }
+  if (m.expansion_weight != 1.0 || m.surface_pressure_hydrostatic) {
+    fmt::print("            density term where n < n0 weighted {} (1 = the paper's); free-surface pressure {}\n",
+               m.expansion_weight, m.surface_pressure_hydrostatic ? "hydrostatic (at the surface)" : "0 (the paper's)");
+  }
   if (c.time.adaptive) {
     fmt::print("time        end {} s, CFL {} with dt <= {} s\n", c.time.end, c.time.cfl, c.time.dt_max);
   } else {
