@@ -170,7 +170,9 @@ def hydrostatic(run, out, dim, width, depth, l0):
     s = Section(f"Hydrostatic {'tank' if dim == 2 else 'box'}, {dim}D (`cases/hydrostatic_{dim}d`)", run,
                 f"{depth} m of still water, {width} m wide, l0 = {l0} m. Reference `rho g (H - y)`; the floor's wall "
                 "particles sit l0/2 below the floor, where `rho g (H + l0/2)` is due. Averages over the last quarter "
-                "of the run, from the frames.")
+                "of the run, from the frames." + (
+                    " The case sets `surface_pressure = \"hydrostatic\"` and `expansion_weight = 0.1` "
+                    "(docs/case-format.md, \"Choosing the fluid numerics\")." if dim == 3 else ""))
     frames = series_files(os.path.join(run.dir, "series.pvd"))
     t_end = frames[-1][0]
     floor, layers, leaked, false_surface = [], {}, 0, 0
@@ -330,7 +332,8 @@ def qiu(run, out):
                 "A block of density 800.5 released on the floor of a 0.052 m deep tank rises, overshoots and settles. "
                 "Target: the mean centre height for t > 1.2 s within one l0 of the reference's 0.0448 m (which keeps "
                 "the water level at 0.052 m; with the water volume conserved the level drops as the block surfaces, "
-                "and the equilibrium is 0.0432 m).")
+                "and the equilibrium is 0.0432 m). The case sets `expansion_weight = 0.1` and "
+                "`surface_pressure = \"hydrostatic\"` (docs/case-format.md, \"Choosing the fluid numerics\").")
     b = run.csv("bodies/block.csv")
     r = ref("floating_block", "qiu2017_floating_block_rising_ycm.csv")
     mean = float(b["y_m"][b["time"] > 1.2].mean())
