@@ -15,6 +15,13 @@ enum class PressureOperator {
   Laplacian    // eq. 6 alone, as the paper writes it
 };
 
+// The gradient of eq. 4 as the paper writes it, or corrected to first order by the moment matrix
+// (gradient_correction.hpp; consistent operator only).
+enum class GradientCorrection {
+  None,         // eq. 4 (default)
+  MomentMatrix  // C_i = M_i^-1 times eq. 4, inside the projection (A = D C D^T + beta L)
+};
+
 template <int D>
 struct MpsParameters {
   double spacing = 0.0;            // l0 [m]
@@ -46,6 +53,7 @@ struct MpsParameters {
   bool wall_guard = true;          // fluid centres past a solid's wall-particle layer are put back (wall_guard.hpp)
   PressureOperator pressure_operator = PressureOperator::Consistent;
   double laplacian_weight = 1.0;   // beta: weight of eq. 6 in the consistent operator
+  GradientCorrection gradient_correction = GradientCorrection::None;
   std::string pressure_solver = "cg-jacobi";
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
   int solver_max_iterations = 2000;

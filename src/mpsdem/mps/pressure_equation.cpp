@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "mpsdem/mps/gradient_correction.hpp"
+
 namespace mpsdem {
 
 namespace {
@@ -59,6 +61,12 @@ Vec<D> column_sum(const PressureSystem<D>& sys, std::size_t f, Take&& take, Valu
     if (take(r)) g += value(r) * c;
   });
   return g;
+}
+
+// C_f g: the gradient correction of fluid particle f (identity when none is set).
+template <int D>
+Vec<D> corrected(const PressureSystem<D>& sys, std::size_t f, const Vec<D>& g) {
+  return sys.correction.empty() ? g : Vec<D>(sys.correction[f] * g);
 }
 
 // The entries of D that column_sum cannot read from the fluid particle's own row.
@@ -167,9 +175,9 @@ void assemble_right_hand_side(const ParticleSet<D>& ps, const NeighborList& near
     g_prescribed.assign(nf, Vec<D>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < nf; ++f) {
-      g_prescribed[f] = column_sum(
+      g_prescribed[f] = corrected(sys, f, column_sum(
           sys, f, [&](std::size_t r) { return r >= rows; },
-          [&](std::size_t r) { return ps.p[sys.particle_of[r]]; });
+          [&](std::size_t r) { return ps.p[sys.particle_of[r]]; }));
     }
   }
   const std::size_t slots = sys.slot_particle.size();
@@ -229,6 +237,11 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   if (consistent) {
     build_divergence_operator(ps, near, params.w_density, params.n0(), sys);
     keep_apart_entries(ps, sys);
+    if (params.gradient_correction == GradientCorrection::MomentMatrix) {
+      moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.correction);
+    } else {
+      sys.correction.clear();
+    }
   }
   if (consistent && with_matrix) {
     const auto& op = sys.div;
@@ -320,7 +333,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
           for (std::size_t e = op.offsets[r]; e < op.offsets[r + 1]; ++e) {
             const std::size_t f = op.fluid[e] - fb;
             for (std::size_t q = t_off[f]; q < t_off[f + 1]; ++q) {
-              const double a = op.coef[e].dot(t_coef[q]);
+              const double a = op.coef[e].dot(corrected(sys, f, t_coef[q]));
               if (t_row[q] < rows) {
                 add(t_row[q], a);
               } else {
@@ -482,7 +495,7 @@ void apply_pressure_operator(const PressureSystem<D>& sys, const Eigen::VectorXd
       for (std::size_t q = first + 1; q < op.offsets[r + 1]; ++q) g -= xp[op.fluid[q]] * op.coef[q];
     }
     for (std::size_t q = op.x_offsets[f]; q < op.x_offsets[f + 1]; ++q) g += xp[sys.particle_of[op.x_row[q]]] * op.x_coef[q];
-    scratch[f] = g;
+    scratch[f] = corrected(sys, f, g);
   }
   // The stabiliser is beta / (1 + beta) of the compact operator on the unknowns' rows (its
   // product in the same pass).
@@ -547,8 +560,9 @@ void assemble_sparsified_operator(const PressureSystem<D>& sys, CsrMatrix& m) {
         for (int q = outer[k]; q < outer[k + 1]; ++q) value[q] = sys.stabiliser_share * compact[q];
         const auto row = static_cast<std::size_t>(r);
         for (std::size_t e = op.offsets[row]; e < op.offsets[row + 1]; ++e) {
-          const Vec<D>& c = op.coef[e];
-          for_each_in_column(sys, op.fluid[e] - fb, [&](std::size_t r2, const Vec<D>& c2) {
+          const std::size_t f = op.fluid[e] - fb;
+          const Vec<D> c = corrected(sys, f, op.coef[e]);  // C symmetric: c . C c2 = C c . c2
+          for_each_in_column(sys, f, [&](std::size_t r2, const Vec<D>& c2) {
             if (r2 < rows) add(static_cast<std::size_t>(sys.slot_of[sys.particle_of[r2]]), c.dot(c2));
           });
         }
@@ -571,8 +585,8 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
     // -D^T p over every row, per fluid particle (deterministic order).
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < n - fb; ++f) {
-      grad[fb + f] = -column_sum(
-          sys, f, [](std::size_t) { return true; }, [&](std::size_t r) { return ps.p[sys.particle_of[r]]; });
+      grad[fb + f] = -corrected(sys, f, column_sum(
+          sys, f, [](std::size_t) { return true; }, [&](std::size_t r) { return ps.p[sys.particle_of[r]]; }));
     }
   }
   if (!params.clamp_negative_pressure && params.tensile_control) switch_tensile_pairs(ps, near, params, grad);

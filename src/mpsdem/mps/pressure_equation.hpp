@@ -58,6 +58,9 @@ struct PressureSystem {
   std::vector<std::int32_t> row_of;        // particle -> row, -1 when p = 0 or a dummy
   std::vector<std::uint32_t> particle_of;  // row -> particle
   DivergenceOperator<D> div;               // over all rows; filled for the consistent operator
+  // The gradient's correction matrix C per fluid particle (index - fluid_begin): the gradient is
+  // -C D^T p and A = D C D^T + stabiliser; empty: C = I (eq. 4 as the paper writes it).
+  std::vector<Mat<D>> correction;
   // apply_pressure_operator's scratch: its argument by particle (0 where not an unknown), so
   // that D^T reads it with one index and no test per entry.
   mutable std::vector<double> x_by_particle;

@@ -144,6 +144,12 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   m.pressure_operator = t.choice("pressure_operator", {"consistent", "laplacian"}, "consistent") == "consistent"
                             ? PressureOperator::Consistent
                             : PressureOperator::Laplacian;
+  m.gradient_correction = t.choice("gradient_correction", {"none", "moment_matrix"}, "none") == "moment_matrix"
+                              ? GradientCorrection::MomentMatrix
+                              : GradientCorrection::None;
+  if (m.gradient_correction == GradientCorrection::MomentMatrix && m.pressure_operator != PressureOperator::Consistent) {
+    t.fail("gradient_correction", "\"moment_matrix\" needs pressure_operator = \"consistent\" (it corrects -D^T inside the projection)");
+  }
   m.laplacian_weight = t.number("laplacian_weight", 1.0);
   if (!(m.laplacian_weight >= 0.0)) t.fail("laplacian_weight", fmt::format("must be >= 0 (got {})", m.laplacian_weight));
   m.clamp_negative_pressure = t.boolean("clamp_negative_pressure", true);

@@ -1,0 +1,30 @@
+#pragma once
+// The first-order correction of the MPS gradient (numerics.gradient_correction = "moment_matrix";
+// docs/theory.md, "A strained arrangement is stiff"). Eq. 4 on an arrangement that is not the
+// undeformed lattice returns M grad p for a linear field, with the moment matrix
+//   M_i = d/n0 sum_j W_ij r_ij r_ij^T / |r_ij|^2   (I on the full lattice),
+// so a wave that strains the arrangement meets a restoring force (M - I) rho g that a fluid does
+// not have. C_i = M_i^-1 (the corrective matrix of Khayyer & Gotoh 2011) takes it away. It is
+// applied inside the consistent projection (pressure_equation.hpp): gradient -C D^T p and
+// A = D C D^T + beta L, still symmetric positive definite and still an exact projection.
+#include <vector>
+
+#include "mpsdem/core/vec.hpp"
+#include "mpsdem/mps/kernel.hpp"
+#include "mpsdem/neighbors/neighbor_list.hpp"
+#include "mpsdem/particles/particle_set.hpp"
+
+namespace mpsdem {
+
+// M's eigenvalues are raised to at least this before inverting: a particle with less than half
+// its support in some direction (a free-surface particle has about 0.55 normal to the surface, a
+// splash less) gets at most twice eq. 4's gradient there, not an unbounded one.
+inline constexpr double kMomentMatrixFloor = 0.5;
+
+// C_i for every fluid particle (index - fluid_begin) from its neighbours of every kind within
+// the kernel's radius (the pairs of eq. 4); near: pairs within at least w.re.
+template <int D>
+void moment_matrix_correction(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, double n0,
+                              std::vector<Mat<D>>& correction);
+
+}  // namespace mpsdem
