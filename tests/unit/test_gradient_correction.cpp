@@ -76,8 +76,14 @@ Arrangement make_arrangement(GradientCorrection correction, double jitter_fracti
 
 // The largest error of the gradient of p = p0 + b.x over the particles whose whole support lies
 // inside the strained block (3 lattice rows and columns from its edge), relative to |b|.
-double interior_gradient_error(GradientCorrection correction) {
-  Arrangement a = make_arrangement(correction, 0.0, false);
+// tension: every pressure negative, kept, with the tensile control (the (p_j - p_i) form).
+double interior_gradient_error(GradientCorrection correction, double jitter = 0.0, bool tension = false) {
+  Arrangement a = make_arrangement(correction, jitter, false);
+  if (tension) {
+    a.params.clamp_negative_pressure = false;
+    a.params.tensile_control = true;
+    for (std::size_t i = 0; i < a.ps.size(); ++i) a.ps.p[i] -= 10000.0;
+  }
   PressureSystem<2> sys;
   assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, sys, false);
   std::vector<Vec<2>> grad(a.ps.size(), Vec<2>::Zero());
@@ -99,6 +105,17 @@ TEST(GradientCorrection, ExactForALinearFieldOnAStrainedArrangement) {
   std::printf("linear field on the strained block, interior: eq. 4 off by %.4f, corrected by %.2e (of |grad p|)\n",
               plain, corrected);
   // Eq. 4 returns M b: off by the strain; C M b = b to round-off.
+  EXPECT_GT(plain, 0.02);
+  EXPECT_LT(corrected, 1e-9);
+}
+
+// In tension the (p_j - p_i) form sums b.r_ij exactly, so with C it is exact on any arrangement,
+// jittered too; the switch has to take C with it (it subtracts C 2 p_i s, not 2 p_i s).
+TEST(GradientCorrection, ExactInTensionOnADisorderedArrangement) {
+  const double plain = interior_gradient_error(GradientCorrection::None, 0.15, true);
+  const double corrected = interior_gradient_error(GradientCorrection::MomentMatrix, 0.15, true);
+  std::printf("linear field in tension on the jittered block, interior: eq. 4 off by %.4f, corrected by %.2e\n", plain,
+              corrected);
   EXPECT_GT(plain, 0.02);
   EXPECT_LT(corrected, 1e-9);
 }

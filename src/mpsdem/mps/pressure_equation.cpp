@@ -589,12 +589,14 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
           sys, f, [](std::size_t) { return true; }, [&](std::size_t r) { return ps.p[sys.particle_of[r]]; }));
     }
   }
-  if (!params.clamp_negative_pressure && params.tensile_control) switch_tensile_pairs(ps, near, params, grad);
+  if (!params.clamp_negative_pressure && params.tensile_control) {
+    switch_tensile_pairs(ps, near, params, grad, sys.correction.empty() ? nullptr : &sys.correction);
+  }
 }
 
 template <int D>
 void switch_tensile_pairs(const ParticleSet<D>& ps, const NeighborList& near, const MpsParameters<D>& params,
-                          std::vector<Vec<D>>& grad) {
+                          std::vector<Vec<D>>& grad, const std::vector<Mat<D>>* correction) {
   // (p_j - p_i) = (p_j + p_i) - 2 p_i: subtract 2 p_i d/n0 sum_j r_ij W / r^2 over the same
   // neighbours as eq. 4 (every kind within re_density).
   const double c = 2.0 * D / params.n0();
@@ -608,6 +610,7 @@ void switch_tensile_pairs(const ParticleSet<D>& ps, const NeighborList& near, co
       const double wij = params.w_density(std::sqrt(d2));
       if (wij != 0.0) s += wij / d2 * rij;
     }
+    if (correction) s = (*correction)[i - ps.fluid_begin] * s;  // grad holds C times the sum
     grad[i] -= c * ps.p[i] * s;
   }
 }
@@ -627,9 +630,9 @@ template void assemble_sparsified_operator<3>(const PressureSystem<3>&, CsrMatri
 template void assemble_compact_operator<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&, PressureSystem<2>&);
 template void assemble_compact_operator<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&, PressureSystem<3>&);
 template void switch_tensile_pairs<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,
-                                      std::vector<Vec<2>>&);
+                                      std::vector<Vec<2>>&, const std::vector<Mat<2>>*);
 template void switch_tensile_pairs<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&,
-                                      std::vector<Vec<3>>&);
+                                      std::vector<Vec<3>>&, const std::vector<Mat<3>>*);
 template void pressure_gradient<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,
                                    const PressureSystem<2>&, std::vector<Vec<2>>&);
 template void pressure_gradient<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&,

@@ -132,9 +132,10 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
 // Tensile instability control (Sun et al. 2018, the delta-plus-SPH TIC; the fix the paper names,
 // after Lyu et al. 2021): every fluid particle with p_i < 0 takes the (p_j - p_i) form of eq. 4
 // instead of (p_j + p_i), whose 2 p_i part would pull particles in tension towards their
-// neighbours (they clump and open voids). grad holds eq. 4's (p_j + p_i) gradient on entry.
+// neighbours (they clump and open voids). grad holds eq. 4's (p_j + p_i) gradient on entry, times
+// the gradient correction C_i when one is given (per fluid particle, as PressureSystem::correction).
 template <int D>
 void switch_tensile_pairs(const ParticleSet<D>& ps, const NeighborList& near, const MpsParameters<D>& params,
-                          std::vector<Vec<D>>& grad);
+                          std::vector<Vec<D>>& grad, const std::vector<Mat<D>>* correction = nullptr);
 
 }  // namespace mpsdem
