@@ -12,16 +12,12 @@
 #include "mpsdem/mps/operators.hpp"
 #include "mpsdem/mps/pressure_equation.hpp"
 #include "mpsdem/neighbors/neighbor_list.hpp"
+#include "support/pressure_fixture.hpp"
 
 namespace mpsdem {
 namespace {
 
-struct Arrangement {
-  ParticleSet<2> ps;
-  MpsParameters<2> params;
-  NeighborList near, all;
-  std::vector<double> div;
-};
+using Arrangement = testing::PressureFixture;
 
 // A 24 x 24 block of fluid on the lattice mapped by F (a shear and a squeeze, as a wave strains
 // the arrangement), p = p0 + b.x, no free surface flagged (every particle an unknown), optionally
@@ -38,18 +34,7 @@ Arrangement make_arrangement(GradientCorrection correction, double jitter_fracti
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> jitter(-jitter_fraction * h, jitter_fraction * h), speed(-0.1, 0.1);
   auto& ps = a.ps;
-  if (floor) {
-    for (int layer = 0; layer < 4; ++layer) {
-      for (int i = -3; i < 27; ++i) {
-        const Vec<2> x((i + 0.5) * h, -(layer + 0.5) * h);
-        if (layer == 0) {
-          ps.add(x, Kind::Wall, kNoBody, Vec<2>(0.0, 1.0));
-        } else {
-          ps.add(x, Kind::Dummy, kNoBody, Vec<2>::Zero(), static_cast<std::int32_t>(i + 3));
-        }
-      }
-    }
-  }
+  if (floor) testing::add_floor(ps, h, -3, 27);
   ps.fluid_begin = ps.size();
   for (int j = 0; j < 24; ++j) {
     for (int i = 0; i < 24; ++i) {
@@ -63,14 +48,7 @@ Arrangement make_arrangement(GradientCorrection correction, double jitter_fracti
     ps.p[i] = 2000.0 + b.dot(ps.x[i]);
     ps.v[i] = ps.is_fluid(i) ? Vec<2>(speed(rng), speed(rng)) : Vec<2>::Zero();
   }
-  NeighborSearch<2> near(a.params.w_density.re, 0.0), all(a.params.w_laplacian.re, 0.0);
-  near.update(ps.x, true);
-  all.update(ps.x, true);
-  a.near = near.list();
-  a.all = all.list();
-  number_density(ps, a.near, a.params.w_density, Range{0, ps.size()}, kAllKinds, ps.n);
-  a.div.resize(ps.size());
-  divergence(ps, a.near, a.params.w_density, a.params.n0(), Range{0, ps.size()}, kAllKinds, ps.v, a.div);
+  a.prepare();
   return a;
 }
 

@@ -10,16 +10,12 @@
 #include "mpsdem/mps/pressure_equation.hpp"
 #include "mpsdem/mps/pressure_solver.hpp"
 #include "mpsdem/neighbors/neighbor_list.hpp"
+#include "support/pressure_fixture.hpp"
 
 namespace mpsdem {
 namespace {
 
-struct Block {
-  ParticleSet<2> ps;
-  MpsParameters<2> params;
-  NeighborList near, all;
-  std::vector<double> div;
-};
+using Block = testing::PressureFixture;
 
 Block make_block() {
   Block b;
@@ -32,16 +28,7 @@ Block make_block() {
   std::uniform_real_distribution<double> jitter(-0.15 * h, 0.15 * h), pressure(0.0, 800.0);
   auto& ps = b.ps;
   // Floor: one wall row and three dummy rows, 16 wide; then 12 x 8 fluid, disordered.
-  for (int layer = 0; layer < 4; ++layer) {
-    for (int i = -2; i < 14; ++i) {
-      const Vec<2> x((i + 0.5) * h, -(layer + 0.5) * h);
-      if (layer == 0) {
-        ps.add(x, Kind::Wall, kNoBody, Vec<2>(0.0, 1.0));
-      } else {
-        ps.add(x, Kind::Dummy, kNoBody, Vec<2>::Zero(), static_cast<std::int32_t>(i + 2));
-      }
-    }
-  }
+  testing::add_floor(ps, h, -2, 14);
   ps.fluid_begin = ps.size();
   for (int j = 0; j < 8; ++j) {
     for (int i = 0; i < 12; ++i) ps.add(Vec<2>((i + 0.5) * h + jitter(rng), (j + 0.5) * h + jitter(rng)), Kind::Fluid);
@@ -52,14 +39,7 @@ Block make_block() {
     ps.surface[i] = ps.is_fluid(i) && ps.x[i].y() > 7.0 * h;  // the top row
   }
   ps.film[3] = ps.film[4] = 1;  // two floor particles with a prescribed pressure
-  NeighborSearch<2> near(b.params.w_density.re, 0.0), all(b.params.w_laplacian.re, 0.0);
-  near.update(ps.x, true);
-  all.update(ps.x, true);
-  b.near = near.list();
-  b.all = all.list();
-  number_density(ps, b.near, b.params.w_density, Range{0, ps.size()}, kAllKinds, ps.n);
-  b.div.resize(ps.size());
-  divergence(ps, b.near, b.params.w_density, b.params.n0(), Range{0, ps.size()}, kAllKinds, ps.v, b.div);
+  b.prepare();
   return b;
 }
 
