@@ -237,11 +237,11 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   if (consistent) {
     build_divergence_operator(ps, near, params.w_density, params.n0(), sys);
     keep_apart_entries(ps, sys);
-    if (params.gradient_correction == GradientCorrection::MomentMatrix) {
-      moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.correction);
-    } else {
-      sys.correction.clear();
-    }
+  }
+  if (consistent && params.gradient_correction == GradientCorrection::MomentMatrix) {
+    moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.correction);
+  } else {
+    sys.correction.clear();
   }
   if (consistent && with_matrix) {
     const auto& op = sys.div;
