@@ -54,7 +54,8 @@ void print_summary(const Scene<D>& scene) {
                m.expansion_weight, m.surface_pressure_hydrostatic ? "hydrostatic (at the surface)" : "0 (the paper's)");
   }
   if (m.gradient_correction == GradientCorrection::MomentMatrix) {
-    fmt::print("            gradient corrected by the moment matrix (C = M^-1; the paper's eq. 4: none)\n");
+    fmt::print("            gradient corrected by the moment matrix (C = M^-1; the paper's eq. 4: none){}\n",
+               D == 3 ? "; validated in 2D only (the run warns)" : "");
   }
   if (c.time.adaptive) {
     fmt::print("time        end {} s, CFL {} with dt <= {} s\n", c.time.end, c.time.cfl, c.time.dt_max);

@@ -36,6 +36,12 @@ Simulation<D>::Simulation(Scene<D> scene)
   for (const auto& b : scene_.bodies) motion_origin_.push_back(b.state.position);  // before any resume
 
   warn_about_gamma();
+  if (D == 3 && scene_.spec.mps.gradient_correction == GradientCorrection::MomentMatrix) {
+    // Measured 2026-12-18: the 3D box of still water with it, floor 0.965 of rho g H, profile 11 % off.
+    warnings_.push_back(
+        "numerics.gradient_correction = \"moment_matrix\" is validated in 2D only: in the 3D hydrostatic box it "
+        "leaves the floor pressure 3.5 % low and the pressure profile 11 % off (docs/validation.md)");
+  }
   for (const auto& b : scene_.spec.bodies) {
     if (b.release_time >= scene_.spec.time.end) {
       warnings_.push_back(fmt::format("body '{}' is held for the whole run (release_time {} s, time.end {} s)", b.name,
