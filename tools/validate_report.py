@@ -622,6 +622,14 @@ def two_slides(run, out, l0):
     return s
 
 
+def gradient_note(run):
+    """The sentence a section adds when its run used the moment-matrix gradient (run.json)."""
+    if run.info().get("mps", {}).get("gradient_correction") == "moment_matrix":
+        return (" The case sets `gradient_correction = \"moment_matrix\"` (docs/case-format.md, \"Choosing the "
+                "fluid numerics\").")
+    return ""
+
+
 def wavemaker(run, out, x_gauge=1.0, window=(3.0, 5.0), depth=0.3, g=9.81):
     """Piston wavemaker (cases/piston_wavemaker), as PistonWavemaker.PaddleFollowsItsLawAndMakesTheWavesOfLinearTheory:
     wave height at the gauge (crest - trough per period) against linear piston wavemaker theory."""
@@ -639,7 +647,7 @@ def wavemaker(run, out, x_gauge=1.0, window=(3.0, 5.0), depth=0.3, g=9.81):
                 f"A paddle with a prescribed sine motion (stroke {stroke:g} m, period {period:g} s) in {depth} m of "
                 f"water (kh = {kh:.3f}); the wave height at x = {x_gauge} m over {window[0]:g}-{window[1]:g} s against "
                 "linear wavemaker theory for a piston, H / S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh) (Dean & Dalrymple "
-                f"1991, sec. 6.3): H = {expected:.4f} m.")
+                f"1991, sec. 6.3): H = {expected:.4f} m." + gradient_note(run))
     gauge = run.csv(f"probes/gauge_x{x_gauge:.1f}".replace(".", "p") + ".csv")
     t, eta = gauge["time"], gauge["elevation_m"]
     heights = []
@@ -703,7 +711,7 @@ def standing_wave(run, out, tank=0.68, depth=0.3, g=9.81):
                 f"The first sloshing mode of a {tank} m tank with {depth} m of water (kh = {k * depth:.3f}), released "
                 f"from rest with eta = a cos(kx), a = 0.01 m; l0 = {l0:g} m. Linear theory (Lamb 1932, sec. 227): "
                 f"T = 2 pi / sqrt(g k tanh kh) = {theory:.4f} s, no decay (viscous: 0.03 % per period). The "
-                "surface's first mode from the frames (every 0.02 s; the test samples every step).")
+                "surface's first mode from the frames (every 0.02 s; the test samples every step)." + gradient_note(run))
     tol = tolerance("standing_wave", "period")
     s.check("period / theory", f"{period / theory:.3f} ({period:.4f} s)", f"1 +- {tol:g}", abs(period / theory - 1) <= tol)
     tol = tolerance("standing_wave", "decay_per_period")
