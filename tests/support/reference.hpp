@@ -1,11 +1,11 @@
 #pragma once
 // Reads cases/<name>/reference/: the reference CSV files (# comment lines, then a header) and
 // tolerances.toml.
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
-#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -79,10 +79,10 @@ inline std::vector<std::pair<double, double>> local_maxima(const std::vector<dou
   std::vector<std::pair<double, double>> peaks;
   for (std::size_t k = 0; k < x.size(); ++k) {
     if (x[k] - x.front() < window || x.back() - x[k] < window) continue;
-    bool highest = true;
-    for (std::size_t j = 0; j < x.size() && highest; ++j) {
-      if (j == k || std::abs(x[j] - x[k]) > window) continue;
-      highest = j < k ? y[k] > y[j] : y[k] >= y[j];  // of equal values, the first
+    bool highest = true;  // x ascending: only the samples within the window are looked at
+    for (std::size_t j = k; j-- > 0 && highest && x[k] - x[j] <= window;) highest = y[k] > y[j];
+    for (std::size_t j = k + 1; j < x.size() && highest && x[j] - x[k] <= window; ++j) {
+      highest = y[k] >= y[j];  // of equal values, the first
     }
     if (highest) peaks.emplace_back(x[k], y[k]);
   }

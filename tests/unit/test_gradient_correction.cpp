@@ -9,9 +9,7 @@
 #include <random>
 
 #include "mpsdem/mps/gradient_correction.hpp"
-#include "mpsdem/mps/operators.hpp"
 #include "mpsdem/mps/pressure_equation.hpp"
-#include "mpsdem/neighbors/neighbor_list.hpp"
 #include "support/pressure_fixture.hpp"
 
 namespace mpsdem {

@@ -6,10 +6,8 @@
 #include <algorithm>
 #include <random>
 
-#include "mpsdem/mps/operators.hpp"
 #include "mpsdem/mps/pressure_equation.hpp"
 #include "mpsdem/mps/pressure_solver.hpp"
-#include "mpsdem/neighbors/neighbor_list.hpp"
 #include "support/pressure_fixture.hpp"
 
 namespace mpsdem {
