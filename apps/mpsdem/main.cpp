@@ -57,6 +57,10 @@ void print_summary(const Scene<D>& scene) {
     fmt::print("            gradient corrected by the moment matrix (C = M^-1; the paper's eq. 4: none){}\n",
                D == 3 ? "; validated in 2D only (the run warns)" : "");
   }
+  if (m.gradient_correction == GradientCorrection::MomentMatrixPairs) {
+    fmt::print("            gradient and divergence corrected pair by pair, K = (C_i + C_j) / 2, C = M^-1 (the "
+               "paper's eq. 4: none){}\n", D == 3 ? "; validated in 2D only (the run warns)" : "");
+  }
   if (m.arrangement == FluidArrangement::Hexagonal) {
     fmt::print("            the water starts on a hexagonal lattice (the paper's: square)\n");
   }

@@ -53,7 +53,9 @@ Arrangement make_arrangement(GradientCorrection correction, double jitter_fracti
 // The largest error of the gradient of p = p0 + b.x over the particles whose whole support lies
 // inside the strained block (3 lattice rows and columns from its edge), relative to |b|.
 // tension: every pressure negative, kept, with the tensile control (the (p_j - p_i) form).
-double interior_gradient_error(GradientCorrection correction, double jitter = 0.0, bool tension = false) {
+// margin: rows and columns left out at each edge (the pairs' K_ij reaches one support further).
+double interior_gradient_error(GradientCorrection correction, double jitter = 0.0, bool tension = false,
+                               std::size_t margin = 3) {
   Arrangement a = make_arrangement(correction, jitter, false);
   if (tension) {
     a.params.clamp_negative_pressure = false;
@@ -61,6 +63,7 @@ double interior_gradient_error(GradientCorrection correction, double jitter = 0.
     for (std::size_t i = 0; i < a.ps.size(); ++i) a.ps.p[i] -= 10000.0;
   }
   PressureSystem<2> sys;
+  system_divergence(a.ps, a.near, a.params, a.ps.v, sys, a.div);
   assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, sys, false);
   std::vector<Vec<2>> grad(a.ps.size(), Vec<2>::Zero());
   pressure_gradient(a.ps, a.near, a.params, sys, grad);
@@ -69,7 +72,7 @@ double interior_gradient_error(GradientCorrection correction, double jitter = 0.
   for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) {
     const std::size_t f = i - a.ps.fluid_begin;
     const std::size_t col = f % 24, row = f / 24;
-    if (col < 3 || col > 20 || row < 3 || row > 20) continue;
+    if (col < margin || col + margin > 23 || row < margin || row + margin > 23) continue;
     worst = std::max(worst, (grad[i] - b).norm() / b.norm());
   }
   return worst;
@@ -138,6 +141,105 @@ TEST(GradientCorrection, OperatorStaysSymmetricPositiveDefiniteAndMatrixFreeEqua
   PressureSystem<2> plain;
   assemble_pressure_system(a.ps, a.near, a.all, plain_params, 1e-3, a.div, plain, true);
   EXPECT_GT((Eigen::MatrixXd(plain.a) - m).norm(), 1e-3 * m.norm());
+}
+
+// The pair form ("moment_matrix_pairs"): where C is uniform (the affinely strained block, two
+// supports from its edge) K_ij = C and -D_K^T p is exact for a linear p, as the per-particle form.
+TEST(GradientCorrection, PairFormExactForALinearFieldWhereTheStrainIsUniform) {
+  const double plain = interior_gradient_error(GradientCorrection::None, 0.0, false, 5);
+  const double pairs = interior_gradient_error(GradientCorrection::MomentMatrixPairs, 0.0, false, 5);
+  std::printf("linear field on the strained block, two supports in: eq. 4 off by %.4f, pair form by %.2e\n", plain,
+              pairs);
+  EXPECT_GT(plain, 0.02);
+  EXPECT_LT(pairs, 1e-9);
+  // In tension the switch takes K_ij with it: exact there too.
+  EXPECT_LT(interior_gradient_error(GradientCorrection::MomentMatrixPairs, 0.0, true, 5), 1e-9);
+}
+
+// What the pair form is for: D_K keeps D's antisymmetry, so the pressure's power on a velocity
+// field is -p^T D_K u exactly (zero when the projection has made D_K u = 0), the pressure forces
+// sum to what the walls take (pairwise opposite inside the fluid), a uniform velocity has no
+// divergence, and a linear one its trace wherever the strain is uniform.
+TEST(GradientCorrection, PairFormIsTheAdjointOfItsDivergenceAndConservesMomentum) {
+  Arrangement a = make_arrangement(GradientCorrection::MomentMatrixPairs, 0.15, false);
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) a.ps.surface[i] = 0;
+  PressureSystem<2> sys;
+  std::vector<double> div;
+  system_divergence(a.ps, a.near, a.params, a.ps.v, sys, div);
+  ASSERT_EQ(sys.pair_correction.size(), a.ps.size() - a.ps.fluid_begin);
+  EXPECT_TRUE(sys.correction.empty());
+  assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, div, sys, true);
+  std::vector<Vec<2>> grad(a.ps.size(), Vec<2>::Zero());
+  pressure_gradient(a.ps, a.near, a.params, sys, grad);
+  // Power: sum_i u_i . grad p_i = -sum_rows p_r (D_K u)_r (every particle a row: no surface).
+  double power = 0.0, work = 0.0, scale = 0.0;
+  Vec<2> total = Vec<2>::Zero();
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) {
+    power += a.ps.v[i].dot(grad[i]);
+    work -= a.ps.p[i] * div[i];
+    scale += std::abs(a.ps.v[i].dot(grad[i]));
+    total += grad[i];
+  }
+  EXPECT_LT(std::abs(power - work), 1e-10 * scale);
+  // No walls here: the pressure forces of the (p_i + p_j) pairs cancel over the block.
+  double largest = 0.0;
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) largest = std::max(largest, grad[i].norm());
+  EXPECT_LT(total.norm(), 1e-9 * largest);
+  // A uniform velocity: no divergence anywhere (Galilean invariance, C varying or not).
+  std::vector<Vec<2>> uniform(a.ps.size(), Vec<2>(0.3, -0.2));
+  PressureSystem<2> sys2;
+  system_divergence(a.ps, a.near, a.params, uniform, sys2, div);
+  double worst = 0.0;
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) worst = std::max(worst, std::abs(div[i]));
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(GradientCorrection, PairFormDivergenceOfALinearVelocityWhereTheStrainIsUniform) {
+  Arrangement a = make_arrangement(GradientCorrection::MomentMatrixPairs, 0.0, false);
+  Mat<2> grad_u;
+  grad_u << 0.4, -0.7, 1.1, 0.25;  // trace 0.65 1/s
+  std::vector<Vec<2>> u(a.ps.size());
+  for (std::size_t i = 0; i < a.ps.size(); ++i) u[i] = grad_u * a.ps.x[i];
+  PressureSystem<2> sys, plain_sys;
+  std::vector<double> div, plain_div;
+  system_divergence(a.ps, a.near, a.params, u, sys, div);
+  MpsParameters<2> plain = a.params;
+  plain.gradient_correction = GradientCorrection::None;
+  system_divergence(a.ps, a.near, plain, u, plain_sys, plain_div);
+  double worst = 0.0, worst_plain = 0.0;
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) {
+    const std::size_t f = i - a.ps.fluid_begin, col = f % 24, row = f / 24;
+    if (col < 5 || col > 18 || row < 5 || row > 18) continue;
+    worst = std::max(worst, std::abs(div[i] - grad_u.trace()));
+    worst_plain = std::max(worst_plain, std::abs(plain_div[i] - grad_u.trace()));
+  }
+  std::printf("linear velocity on the strained block: eq. 5 off by %.4f 1/s, pair form by %.2e 1/s (trace 0.65)\n",
+              worst_plain, worst);
+  EXPECT_GT(worst_plain, 0.01);
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(GradientCorrection, PairFormOperatorSymmetricPositiveDefiniteAndMatrixFreeEqualsAssembled) {
+  Arrangement a = make_arrangement(GradientCorrection::MomentMatrixPairs, 0.15, true);
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) a.ps.surface[i] = a.ps.x[i].y() > 0.225;
+  PressureSystem<2> assembled, free;
+  system_divergence(a.ps, a.near, a.params, a.ps.v, assembled, a.div);
+  system_divergence(a.ps, a.near, a.params, a.ps.v, free, a.div);
+  assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, assembled, true);
+  assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, free, false);
+  assemble_compact_operator(a.ps, a.near, a.params, assembled);
+  assemble_compact_operator(a.ps, a.near, a.params, free);
+  const Eigen::MatrixXd m = Eigen::MatrixXd(assembled.a);
+  EXPECT_LT((m - m.transpose()).norm(), 1e-12 * m.norm());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff(), 0.0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Vec<2>> scratch;
+  Eigen::VectorXd x(assembled.b.size()), y;
+  for (Eigen::Index k = 0; k < x.size(); ++k) x[k] = normal(rng);
+  const Eigen::VectorXd ya = assembled.a * x;
+  apply_pressure_operator(free, x, y, scratch);
+  EXPECT_LT((ya - y).norm(), 1e-12 * ya.norm());
 }
 
 }  // namespace

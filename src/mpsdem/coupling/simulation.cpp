@@ -42,6 +42,10 @@ Simulation<D>::Simulation(Scene<D> scene)
         "numerics.gradient_correction = \"moment_matrix\" is validated in 2D only: in the 3D hydrostatic box it "
         "leaves the floor pressure 3.5 % low and the pressure profile 11 % off (docs/validation.md)");
   }
+  if (D == 3 && scene_.spec.mps.gradient_correction == GradientCorrection::MomentMatrixPairs) {
+    warnings_.push_back(
+        "numerics.gradient_correction = \"moment_matrix_pairs\" is validated in 2D only (docs/validation.md)");
+  }
   for (const auto& b : scene_.spec.bodies) {
     if (b.release_time >= scene_.spec.time.end) {
       warnings_.push_back(fmt::format("body '{}' is held for the whole run (release_time {} s, time.end {} s)", b.name,

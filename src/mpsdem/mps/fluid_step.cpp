@@ -82,7 +82,7 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
   // 3. PPE with the mixed source of eq. 8, warm-started from the last solution (before clamping).
   {
     auto t = timer.scope(Phase::PpeAssembly);
-    divergence(ps, near, params_.w_density, params_.n0(), Range{0, n}, kAllKinds, u_star_, div_);
+    system_divergence(ps, near, params_, u_star_, system_, div_);
     // The paper's operator (eq. 6 at re_laplacian) needs the long pairs as a list; the default
     // operator does not, and none is stored for it.
     const NeighborList long_pairs = params_.pressure_operator == PressureOperator::Laplacian

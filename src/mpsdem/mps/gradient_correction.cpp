@@ -30,9 +30,42 @@ void moment_matrix_correction(const ParticleSet<D>& ps, const NeighborList& near
   }
 }
 
+template <int D>
+void pair_weighted_divergence(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, double n0,
+                              const std::vector<Mat<D>>& correction, const std::vector<Vec<D>>& u,
+                              std::vector<double>& out) {
+  const double c = D / n0;
+  const std::size_t n = ps.size();
+  out.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] == Kind::Dummy) {
+      out[i] = 0.0;
+      continue;
+    }
+    double s = 0.0;
+    for (std::uint32_t j : near.of(i)) {
+      const Vec<D> rij = ps.x[j] - ps.x[i];
+      const double d2 = rij.squaredNorm();
+      const double wij = w(std::sqrt(d2));
+      if (wij <= 0.0) continue;
+      const Vec<D> e = pair_weight(ps, correction, i, j) * Vec<D>((c * wij / d2) * rij);
+      s += e.dot(u[j] - u[i]);
+    }
+    out[i] = s;
+  }
+}
+
 template void moment_matrix_correction<2>(const ParticleSet<2>&, const NeighborList&, const Kernel&, double,
                                           std::vector<Mat<2>>&);
 template void moment_matrix_correction<3>(const ParticleSet<3>&, const NeighborList&, const Kernel&, double,
                                           std::vector<Mat<3>>&);
+
+template void pair_weighted_divergence<2>(const ParticleSet<2>&, const NeighborList&, const Kernel&, double,
+                                          const std::vector<Mat<2>>&, const std::vector<Vec<2>>&,
+                                          std::vector<double>&);
+template void pair_weighted_divergence<3>(const ParticleSet<3>&, const NeighborList&, const Kernel&, double,
+                                          const std::vector<Mat<3>>&, const std::vector<Vec<3>>&,
+                                          std::vector<double>&);
 
 }  // namespace mpsdem

@@ -6,7 +6,8 @@
 // so a wave that strains the arrangement meets a restoring force (M - I) rho g that a fluid does
 // not have. C_i = M_i^-1 (the corrective matrix of Khayyer & Gotoh 2011) takes it away. It is
 // applied inside the consistent projection (pressure_equation.hpp): gradient -C D^T p and
-// A = D C D^T + beta L, still symmetric positive definite and still an exact projection.
+// A = D C D^T + beta L, still symmetric positive definite and still an exact projection; or pair
+// by pair (pair_weight below).
 #include <vector>
 
 #include "mpsdem/core/vec.hpp"
@@ -26,5 +27,29 @@ inline constexpr double kMomentMatrixFloor = 0.5;
 template <int D>
 void moment_matrix_correction(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, double n0,
                               std::vector<Mat<D>>& correction);
+
+// numerics.gradient_correction = "moment_matrix_pairs": instead of correcting each particle's sum,
+// each pair of eq. 5 (and so of eq. 4, its negative transpose) is weighted by
+//   K_ij = (C_i + C_j) / 2   between two fluid particles, the fluid one's C_i with a solid one,
+// symmetric in i and j. D keeps its antisymmetry, so -D^T stays exactly the gradient whose work on
+// a motion with D u = 0 is zero (the projection cannot add kinetic energy), the pressure forces
+// stay pairwise opposite (momentum), and where C varies slowly both are first-order consistent
+// (docs/theory.md, "The corrected gradient, pair by pair").
+template <int D>
+Mat<D> pair_weight(const ParticleSet<D>& ps, const std::vector<Mat<D>>& correction, std::size_t i, std::size_t j) {
+  const std::size_t fb = ps.fluid_begin;
+  const bool fi = ps.is_fluid(i), fj = ps.is_fluid(j);
+  if (fi && fj) return 0.5 * (correction[i - fb] + correction[j - fb]);
+  if (fi) return correction[i - fb];
+  if (fj) return correction[j - fb];
+  return Mat<D>::Identity();
+}
+
+// Eq. 5 weighted pair by pair: <div u>_i = d/n0 sum_j (u_j - u_i) . K_ij (r_j - r_i) W / r_ij^2,
+// over neighbours of every kind, for every particle that is not a dummy (the rows of eq. 8).
+template <int D>
+void pair_weighted_divergence(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, double n0,
+                              const std::vector<Mat<D>>& correction, const std::vector<Vec<D>>& u,
+                              std::vector<double>& out);
 
 }  // namespace mpsdem

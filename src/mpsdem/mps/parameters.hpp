@@ -18,9 +18,19 @@ enum class PressureOperator {
 // The gradient of eq. 4 as the paper writes it, or corrected to first order by the moment matrix
 // (gradient_correction.hpp; consistent operator only).
 enum class GradientCorrection {
-  None,         // eq. 4 (default)
-  MomentMatrix  // C_i = M_i^-1 times eq. 4, inside the projection (A = D C D^T + beta L)
+  None,               // eq. 4 (default)
+  MomentMatrix,       // C_i = M_i^-1 times eq. 4, inside the projection (A = D C D^T + beta L)
+  MomentMatrixPairs   // each pair of eq. 4 and eq. 5 weighted by K_ij = (C_i + C_j) / 2 (A = D_K D_K^T + beta L)
 };
+
+// The case file's name of a gradient correction (numerics.gradient_correction).
+inline const char* gradient_correction_name(GradientCorrection c) {
+  switch (c) {
+    case GradientCorrection::MomentMatrix: return "moment_matrix";
+    case GradientCorrection::MomentMatrixPairs: return "moment_matrix_pairs";
+    default: return "none";
+  }
+}
 
 // The lattice the fluid starts on. Under pressure the square lattice buckles in shear and re-packs
 // in the first tenths of a second; the hexagonal one (2D) is stable (docs/theory.md).

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "mpsdem/mps/gradient_correction.hpp"
 
@@ -103,7 +104,7 @@ void keep_apart_entries(const ParticleSet<D>& ps, PressureSystem<D>& sys) {
 // Rows of D: the coefficient of each fluid velocity in eq. 5 at the unknown particle.
 template <int D>
 void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl, const Kernel& w,
-                               double n0, PressureSystem<D>& sys) {
+                               double n0, PressureSystem<D>& sys, bool pairs) {
   auto& op = sys.div;
   const std::size_t rows = sys.particle_of.size();  // unknown and prescribed rows
   op.offsets.assign(rows + 1, 0);
@@ -131,7 +132,9 @@ void build_divergence_operator(const ParticleSet<D>& ps, const NeighborList& nl,
       const Vec<D> rij = ps.x[j] - ps.x[i];
       const double d2 = rij.squaredNorm();
       const double wij = w(std::sqrt(d2));
-      const Vec<D> e = (c * wij / d2) * rij;
+      const Vec<D> plain = (c * wij / d2) * rij;
+      // As pair_weighted_divergence computes it, bit for bit: K_ij = K_ji keeps e antisymmetric.
+      const Vec<D> e = pairs ? Vec<D>(pair_weight(ps, sys.pair_correction, i, j) * plain) : plain;
       self -= e;  // the -u_i part sums over neighbours of every kind (0 beyond re)
       // Written in place and kept only for a fluid neighbour inside re (no branch on the
       // distance; the count pass above made room for exactly those).
@@ -209,6 +212,20 @@ void assemble_right_hand_side(const ParticleSet<D>& ps, const NeighborList& near
 }  // namespace
 
 template <int D>
+void system_divergence(const ParticleSet<D>& ps, const NeighborList& near, const MpsParameters<D>& params,
+                       const std::vector<Vec<D>>& u, PressureSystem<D>& sys, std::vector<double>& out) {
+  if (params.pressure_operator == PressureOperator::Consistent &&
+      params.gradient_correction == GradientCorrection::MomentMatrixPairs) {
+    moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.pair_correction);
+    pair_weighted_divergence(ps, near, params.w_density, params.n0(), sys.pair_correction, u, out);
+    return;
+  }
+  sys.pair_correction.clear();
+  out.resize(ps.size());
+  divergence(ps, near, params.w_density, params.n0(), Range{0, ps.size()}, kAllKinds, u, out);
+}
+
+template <int D>
 void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near, const NeighborList& nl,
                               const MpsParameters<D>& params, double dt,
                               const std::vector<double>& divergence, PressureSystem<D>& sys,
@@ -234,8 +251,12 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   std::vector<Vec<D>> t_coef;
   const std::size_t fb = ps.fluid_begin;
   const std::size_t nf = ps.size() - fb;
+  const bool pairs = consistent && params.gradient_correction == GradientCorrection::MomentMatrixPairs;
+  if (pairs && sys.pair_correction.size() != ps.size() - ps.fluid_begin) {
+    throw std::logic_error("assemble_pressure_system: moment_matrix_pairs needs system_divergence first");
+  }
   if (consistent) {
-    build_divergence_operator(ps, near, params.w_density, params.n0(), sys);
+    build_divergence_operator(ps, near, params.w_density, params.n0(), sys, pairs);
     keep_apart_entries(ps, sys);
   }
   if (consistent && params.gradient_correction == GradientCorrection::MomentMatrix) {
@@ -590,13 +611,15 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
     }
   }
   if (!params.clamp_negative_pressure && params.tensile_control) {
-    switch_tensile_pairs(ps, near, params, grad, sys.correction.empty() ? nullptr : &sys.correction);
+    switch_tensile_pairs(ps, near, params, grad, sys.correction.empty() ? nullptr : &sys.correction,
+                         sys.pair_correction.empty() ? nullptr : &sys.pair_correction);
   }
 }
 
 template <int D>
 void switch_tensile_pairs(const ParticleSet<D>& ps, const NeighborList& near, const MpsParameters<D>& params,
-                          std::vector<Vec<D>>& grad, const std::vector<Mat<D>>* correction) {
+                          std::vector<Vec<D>>& grad, const std::vector<Mat<D>>* correction,
+                          const std::vector<Mat<D>>* pair_correction) {
   // (p_j - p_i) = (p_j + p_i) - 2 p_i: subtract 2 p_i d/n0 sum_j r_ij W / r^2 over the same
   // neighbours as eq. 4 (every kind within re_density).
   const double c = 2.0 * D / params.n0();
@@ -608,13 +631,18 @@ void switch_tensile_pairs(const ParticleSet<D>& ps, const NeighborList& near, co
       const Vec<D> rij = ps.x[j] - ps.x[i];
       const double d2 = rij.squaredNorm();
       const double wij = params.w_density(std::sqrt(d2));
-      if (wij != 0.0) s += wij / d2 * rij;
+      if (wij == 0.0) continue;
+      s += pair_correction ? Vec<D>(pair_weight(ps, *pair_correction, i, j) * (wij / d2 * rij)) : Vec<D>(wij / d2 * rij);
     }
     if (correction) s = (*correction)[i - ps.fluid_begin] * s;  // grad holds C times the sum
     grad[i] -= c * ps.p[i] * s;
   }
 }
 
+template void system_divergence<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,
+                                   const std::vector<Vec<2>>&, PressureSystem<2>&, std::vector<double>&);
+template void system_divergence<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&,
+                                   const std::vector<Vec<3>>&, PressureSystem<3>&, std::vector<double>&);
 template void assemble_pressure_system<2>(const ParticleSet<2>&, const NeighborList&, const NeighborList&,
                                           const MpsParameters<2>&, double, const std::vector<double>&,
                                           PressureSystem<2>&, bool);
@@ -630,9 +658,9 @@ template void assemble_sparsified_operator<3>(const PressureSystem<3>&, CsrMatri
 template void assemble_compact_operator<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&, PressureSystem<2>&);
 template void assemble_compact_operator<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&, PressureSystem<3>&);
 template void switch_tensile_pairs<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,
-                                      std::vector<Vec<2>>&, const std::vector<Mat<2>>*);
+                                      std::vector<Vec<2>>&, const std::vector<Mat<2>>*, const std::vector<Mat<2>>*);
 template void switch_tensile_pairs<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&,
-                                      std::vector<Vec<3>>&, const std::vector<Mat<3>>*);
+                                      std::vector<Vec<3>>&, const std::vector<Mat<3>>*, const std::vector<Mat<3>>*);
 template void pressure_gradient<2>(const ParticleSet<2>&, const NeighborList&, const MpsParameters<2>&,
                                    const PressureSystem<2>&, std::vector<Vec<2>>&);
 template void pressure_gradient<3>(const ParticleSet<3>&, const NeighborList&, const MpsParameters<3>&,

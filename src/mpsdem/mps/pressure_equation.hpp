@@ -61,6 +61,9 @@ struct PressureSystem {
   // The gradient's correction matrix C per fluid particle (index - fluid_begin): the gradient is
   // -C D^T p and A = D C D^T + stabiliser; empty: C = I (eq. 4 as the paper writes it).
   std::vector<Mat<D>> correction;
+  // gradient_correction = "moment_matrix_pairs": C per fluid particle, set by system_divergence,
+  // from which D's pairs are weighted (K_ij, gradient_correction.hpp); `correction` stays empty.
+  std::vector<Mat<D>> pair_correction;
   // apply_pressure_operator's scratch: its argument by particle (0 where not an unknown), so
   // that D^T reads it with one index and no test per entry.
   mutable std::vector<double> x_by_particle;
@@ -82,7 +85,15 @@ inline double mixed_source(const PressureSource& s, double div_u, double n) {
          s.gamma * s.density / (s.dt * s.dt) * deviation / s.n0;
 }
 
-// divergence: <div u*>_i of eq. 5 for every particle; ps.n and ps.surface at the predicted
+// <div u>_i at every particle as the system's D sees it (rows of dummies: 0): eq. 5, or with
+// gradient_correction = "moment_matrix_pairs" eq. 5 weighted pair by pair, after setting
+// sys.pair_correction at the particles' present positions. Call it before
+// assemble_pressure_system, at the same positions.
+template <int D>
+void system_divergence(const ParticleSet<D>& ps, const NeighborList& near, const MpsParameters<D>& params,
+                       const std::vector<Vec<D>>& u, PressureSystem<D>& sys, std::vector<double>& out);
+
+// divergence: <div u*>_i of eq. 5 for every particle (system_divergence); ps.n and ps.surface at the predicted
 // positions. x is set to the particles' last solved pressure, before clamping (warm start).
 // near: pairs within re_density; nl: pairs within re_laplacian (read by the paper's operator only).
 // with_matrix: assemble A (solvers that need its entries); without, only D, b and x (the
@@ -133,9 +144,11 @@ void pressure_gradient(const ParticleSet<D>& ps, const NeighborList& near,
 // after Lyu et al. 2021): every fluid particle with p_i < 0 takes the (p_j - p_i) form of eq. 4
 // instead of (p_j + p_i), whose 2 p_i part would pull particles in tension towards their
 // neighbours (they clump and open voids). grad holds eq. 4's (p_j + p_i) gradient on entry, times
-// the gradient correction C_i when one is given (per fluid particle, as PressureSystem::correction).
+// the gradient correction C_i when one is given (per fluid particle, as PressureSystem::correction),
+// or with each pair weighted by K_ij when pair_correction is (PressureSystem::pair_correction).
 template <int D>
 void switch_tensile_pairs(const ParticleSet<D>& ps, const NeighborList& near, const MpsParameters<D>& params,
-                          std::vector<Vec<D>>& grad, const std::vector<Mat<D>>* correction = nullptr);
+                          std::vector<Vec<D>>& grad, const std::vector<Mat<D>>* correction = nullptr,
+                          const std::vector<Mat<D>>* pair_correction = nullptr);
 
 }  // namespace mpsdem

@@ -337,7 +337,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
               {"lambda_m2", m.laplacian_constants.lambda}, {"f0", m.density_constants.f0},
               {"gamma", m.gamma}, {"gamma_speed_m_s", m.gamma_speed},
               {"expansion_weight", m.expansion_weight},
-              {"gradient_correction", m.gradient_correction == GradientCorrection::MomentMatrix ? "moment_matrix" : "none"},
+              {"gradient_correction", gradient_correction_name(m.gradient_correction)},
               {"initial_arrangement", m.arrangement == FluidArrangement::Hexagonal ? "hexagonal" : "square"},
               {"surface_pressure", m.surface_pressure_hydrostatic ? "hydrostatic" : "zero"}};
   j["solver"] = {{"name", m.pressure_solver}, {"tolerance", m.solver_tolerance},

@@ -144,11 +144,14 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   m.pressure_operator = t.choice("pressure_operator", {"consistent", "laplacian"}, "consistent") == "consistent"
                             ? PressureOperator::Consistent
                             : PressureOperator::Laplacian;
-  m.gradient_correction = t.choice("gradient_correction", {"none", "moment_matrix"}, "none") == "moment_matrix"
-                              ? GradientCorrection::MomentMatrix
-                              : GradientCorrection::None;
-  if (m.gradient_correction == GradientCorrection::MomentMatrix && m.pressure_operator != PressureOperator::Consistent) {
-    t.fail("gradient_correction", "\"moment_matrix\" needs pressure_operator = \"consistent\" (it corrects -D^T inside the projection)");
+  const std::string correction =
+      t.choice("gradient_correction", {"none", "moment_matrix", "moment_matrix_pairs"}, "none");
+  m.gradient_correction = correction == "moment_matrix"         ? GradientCorrection::MomentMatrix
+                          : correction == "moment_matrix_pairs" ? GradientCorrection::MomentMatrixPairs
+                                                                : GradientCorrection::None;
+  if (m.gradient_correction != GradientCorrection::None && m.pressure_operator != PressureOperator::Consistent) {
+    t.fail("gradient_correction", fmt::format("\"{}\" needs pressure_operator = \"consistent\" (it corrects -D^T "
+                                              "inside the projection)", correction));
   }
   m.arrangement = t.choice("initial_arrangement", {"square", "hexagonal"}, "square") == "hexagonal"
                       ? FluidArrangement::Hexagonal
