@@ -71,8 +71,8 @@ TEST(StandingWave, PeriodAndDecayAgainstLinearTheory) {
               l0, mode.front(), crossings.size(), period, theory, period / theory, peaks.empty() ? 0.0 : peaks.front(),
               decay, fluid_start, sim.particles().size() - sim.particles().fluid_begin);
   EXPECT_EQ(sim.particles().size() - sim.particles().fluid_begin, fluid_start);
-  EXPECT_NEAR(period / theory, 1.0, testing::tolerance("standing_wave", "period", "guard"));
-  EXPECT_NEAR(decay, 1.0, testing::tolerance("standing_wave", "decay_per_period", "guard"));
+  EXPECT_NEAR(period / theory, 1.0, testing::tolerance("standing_wave", "period"));
+  EXPECT_NEAR(decay, 1.0, testing::tolerance("standing_wave", "decay_per_period"));
 }
 
 }  // namespace

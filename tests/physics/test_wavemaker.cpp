@@ -69,7 +69,7 @@ TEST(PistonWavemaker, PaddleFollowsItsLawAndMakesTheWavesOfLinearTheory) {
   EXPECT_LT(worst_speed, 1e-12);
   EXPECT_EQ(behind, 0u);
   EXPECT_EQ(sim.particles().size() - sim.particles().fluid_begin, fluid_start);
-  EXPECT_NEAR(ratio, 1.0, testing::tolerance("piston_wavemaker", "wave_height", "guard"));
+  EXPECT_NEAR(ratio, 1.0, testing::tolerance("piston_wavemaker", "wave_height"));
 }
 
 }  // namespace
