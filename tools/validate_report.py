@@ -623,9 +623,10 @@ def two_slides(run, out, l0):
 
 
 def gradient_note(run):
-    """The sentence a section adds when its run used the moment-matrix gradient (run.json)."""
-    if run.info().get("mps", {}).get("gradient_correction") == "moment_matrix":
-        return (" The case sets `gradient_correction = \"moment_matrix\"` (docs/case-format.md, \"Choosing the "
+    """The sentence a section adds when its run used a moment-matrix gradient (run.json)."""
+    correction = run.info().get("mps", {}).get("gradient_correction", "none")
+    if correction != "none":
+        return (f" The case sets `gradient_correction = \"{correction}\"` (docs/case-format.md, \"Choosing the "
                 "fluid numerics\").")
     return ""
 
