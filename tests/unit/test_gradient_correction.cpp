@@ -115,19 +115,24 @@ TEST(GradientCorrection, IdentityOnTheUndeformedLatticeAndBoundedAtItsEdge) {
   EXPECT_LT((c[0 * 24 + 12] - Mat<2>::Identity()).norm(), 1e-12);
 }
 
-TEST(GradientCorrection, OperatorStaysSymmetricPositiveDefiniteAndMatrixFreeEqualsAssembled) {
-  Arrangement a = make_arrangement(GradientCorrection::MomentMatrix, 0.15, true);
-  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) a.ps.surface[i] = a.ps.x[i].y() > 0.225;  // the top row
+// The operator of `correction` on the jittered block over the floor (its top row free surface),
+// assembled and matrix-free: A symmetric positive definite, the two products equal, the
+// correction's matrices set. Returns A.
+Eigen::MatrixXd checked_operator(Arrangement& a, unsigned seed) {
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) a.ps.surface[i] = a.ps.x[i].y() > 0.225;
   PressureSystem<2> assembled, free;
-  assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, assembled, true);
-  assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, free, false);
-  assemble_compact_operator(a.ps, a.near, a.params, assembled);
-  assemble_compact_operator(a.ps, a.near, a.params, free);
-  ASSERT_FALSE(assembled.correction.empty());
+  for (PressureSystem<2>* sys : {&assembled, &free}) {
+    system_divergence(a.ps, a.near, a.params, a.ps.v, *sys, a.div);
+    assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, *sys, sys == &assembled);
+    assemble_compact_operator(a.ps, a.near, a.params, *sys);
+  }
+  const bool pairs = a.params.gradient_correction == GradientCorrection::MomentMatrixPairs;
+  EXPECT_EQ(assembled.correction.empty(), pairs);
+  EXPECT_EQ(assembled.pair_correction.empty(), !pairs);
   const Eigen::MatrixXd m = Eigen::MatrixXd(assembled.a);
   EXPECT_LT((m - m.transpose()).norm(), 1e-12 * m.norm());
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff(), 0.0);
-  std::mt19937 rng(5);
+  std::mt19937 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<Vec<2>> scratch;
   Eigen::VectorXd x(assembled.b.size()), y;
@@ -135,6 +140,12 @@ TEST(GradientCorrection, OperatorStaysSymmetricPositiveDefiniteAndMatrixFreeEqua
   const Eigen::VectorXd ya = assembled.a * x;
   apply_pressure_operator(free, x, y, scratch);
   EXPECT_LT((ya - y).norm(), 1e-12 * ya.norm());
+  return m;
+}
+
+TEST(GradientCorrection, OperatorStaysSymmetricPositiveDefiniteAndMatrixFreeEqualsAssembled) {
+  Arrangement a = make_arrangement(GradientCorrection::MomentMatrix, 0.15, true);
+  const Eigen::MatrixXd m = checked_operator(a, 5);
   // And the correction changed the operator (the jittered arrangement has M != I).
   MpsParameters<2> plain_params = a.params;
   plain_params.gradient_correction = GradientCorrection::None;
@@ -221,25 +232,7 @@ TEST(GradientCorrection, PairFormDivergenceOfALinearVelocityWhereTheStrainIsUnif
 
 TEST(GradientCorrection, PairFormOperatorSymmetricPositiveDefiniteAndMatrixFreeEqualsAssembled) {
   Arrangement a = make_arrangement(GradientCorrection::MomentMatrixPairs, 0.15, true);
-  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) a.ps.surface[i] = a.ps.x[i].y() > 0.225;
-  PressureSystem<2> assembled, free;
-  system_divergence(a.ps, a.near, a.params, a.ps.v, assembled, a.div);
-  system_divergence(a.ps, a.near, a.params, a.ps.v, free, a.div);
-  assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, assembled, true);
-  assemble_pressure_system(a.ps, a.near, a.all, a.params, 1e-3, a.div, free, false);
-  assemble_compact_operator(a.ps, a.near, a.params, assembled);
-  assemble_compact_operator(a.ps, a.near, a.params, free);
-  const Eigen::MatrixXd m = Eigen::MatrixXd(assembled.a);
-  EXPECT_LT((m - m.transpose()).norm(), 1e-12 * m.norm());
-  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff(), 0.0);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::vector<Vec<2>> scratch;
-  Eigen::VectorXd x(assembled.b.size()), y;
-  for (Eigen::Index k = 0; k < x.size(); ++k) x[k] = normal(rng);
-  const Eigen::VectorXd ya = assembled.a * x;
-  apply_pressure_operator(free, x, y, scratch);
-  EXPECT_LT((ya - y).norm(), 1e-12 * ya.norm());
+  checked_operator(a, 7);
 }
 
 }  // namespace
