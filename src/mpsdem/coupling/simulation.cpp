@@ -43,8 +43,11 @@ Simulation<D>::Simulation(Scene<D> scene)
         "leaves the floor pressure 3.5 % low and the pressure profile 11 % off (docs/validation.md)");
   }
   if (D == 3 && scene_.spec.mps.gradient_correction == GradientCorrection::MomentMatrixPairs) {
+    // Measured 2026-12-20: the 3D box of still water with it, floor 1.001 of rho g H, profile 3.9 % off.
     warnings_.push_back(
-        "numerics.gradient_correction = \"moment_matrix_pairs\" is validated in 2D only (docs/validation.md)");
+        "numerics.gradient_correction = \"moment_matrix_pairs\" is validated in 2D only: in the 3D hydrostatic box "
+        "the pressure profile is 3.9 % off (3 % by default) and the side walls take 1.5 % too little "
+        "(docs/validation.md)");
   }
   for (const auto& b : scene_.spec.bodies) {
     if (b.release_time >= scene_.spec.time.end) {
