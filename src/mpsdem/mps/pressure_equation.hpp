@@ -93,8 +93,8 @@ template <int D>
 void system_divergence(const ParticleSet<D>& ps, const NeighborList& near, const MpsParameters<D>& params,
                        const std::vector<Vec<D>>& u, PressureSystem<D>& sys, std::vector<double>& out);
 
-// divergence: <div u*>_i of eq. 5 for every particle (system_divergence); ps.n and ps.surface at the predicted
-// positions. x is set to the particles' last solved pressure, before clamping (warm start).
+// divergence: <div u*>_i for every particle (from system_divergence); ps.n and ps.surface at the
+// predicted positions. x is set to the particles' last solved pressure, before clamping (warm start).
 // near: pairs within re_density; nl: pairs within re_laplacian (read by the paper's operator only).
 // with_matrix: assemble A (solvers that need its entries); without, only D, b and x (the
 // consistent operator's product then comes from apply_pressure_operator, after
