@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "support/reference.hpp"
 #include "support/block_on_floor.hpp"
@@ -62,6 +63,29 @@ TEST(NeutralBlock, SlowsDownSmoothly) {
               ke0, ke_prev, max_rise, 100 * max_rise / ke0, mean, jump, 100 * jump / mean);
   EXPECT_LE(max_rise, 1e-3 * ke0);
   EXPECT_LT(jump, 0.10 * mean);
+}
+
+// The standing wave with the pair-by-pair correction over 10 s (cases/standing_wave, ten periods):
+// the particle-scale motion must stay smaller than the wave. The wave's energy is 0.17 J/m at the
+// start, so its kinetic energy averaged over a period is at most 0.085 J/m; the bound lets the
+// noise carry as much as the whole wave on top: 0.25 J/m over the last period. Measured at the
+// paper's gamma = 0.01: 2.1 J/m (docs/validation.md, "The corrected gradient, pair by pair").
+TEST(StandingWave, NoiseStaysBelowTheWaveOverTenPeriods) {
+  auto sim = testing::load_simulation<2>("standing_wave", {"time.end=10.0"});
+  const double mass = sim.scene().spec.mps.density * std::pow(sim.scene().spec.mps.spacing, 2);
+  double sum = 0.0;
+  int count = 0;
+  testing::run_until(sim, 10.0, [&](const Simulation<2>& s) {
+    if (s.time() < 9.0) return;
+    const auto& ps = s.particles();
+    double ke = 0.0;
+    for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) ke += 0.5 * mass * ps.v[i].squaredNorm();
+    sum += ke;
+    ++count;
+  });
+  const double mean = sum / count;
+  std::printf("standing wave, pair-by-pair correction: mean kinetic energy over 9-10 s %.3f J/m (bound 0.25)\n", mean);
+  EXPECT_LT(mean, 0.25);
 }
 
 }  // namespace
