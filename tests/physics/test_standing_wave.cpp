@@ -32,8 +32,9 @@ double surface_mode(const ParticleSet<2>& ps, double tank, double l0) {
 }
 
 TEST(StandingWave, PeriodAndDecayAgainstLinearTheory) {
-  const double tank = 0.68, depth = 0.3, g = 9.81, l0 = 0.01;
+  const double tank = 0.68, depth = 0.3, g = 9.81;
   auto sim = testing::load_simulation<2>("standing_wave", {"output.interval=1.0"});
+  const double l0 = sim.spec().mps.spacing;  // the columns of the surface's mode: one per spacing
   const double end = sim.spec().time.end;
   const std::size_t fluid_start = sim.particles().size() - sim.particles().fluid_begin;
   std::vector<double> t{0.0}, mode{surface_mode(sim.particles(), tank, l0)};
