@@ -53,13 +53,12 @@ void print_summary(const Scene<D>& scene) {
     fmt::print("            density term where n < n0 weighted {} (1 = the paper's); free-surface pressure {}\n",
                m.expansion_weight, m.surface_pressure_hydrostatic ? "hydrostatic (at the surface)" : "0 (the paper's)");
   }
-  if (m.gradient_correction == GradientCorrection::MomentMatrix) {
-    fmt::print("            gradient corrected by the moment matrix (C = M^-1; the paper's eq. 4: none){}\n",
+  if (m.gradient_correction != GradientCorrection::None) {
+    const bool pairs = m.gradient_correction == GradientCorrection::MomentMatrixPairs;
+    fmt::print("            {} (the paper's eq. 4: none){}\n",
+               pairs ? "gradient and divergence corrected pair by pair, K = (C_i + C_j) / 2, C = M^-1"
+                     : "gradient corrected by the moment matrix, C = M^-1",
                D == 3 ? "; validated in 2D only (the run warns)" : "");
-  }
-  if (m.gradient_correction == GradientCorrection::MomentMatrixPairs) {
-    fmt::print("            gradient and divergence corrected pair by pair, K = (C_i + C_j) / 2, C = M^-1 (the "
-               "paper's eq. 4: none){}\n", D == 3 ? "; validated in 2D only (the run warns)" : "");
   }
   if (m.arrangement == FluidArrangement::Hexagonal) {
     fmt::print("            the water starts on a hexagonal lattice (the paper's: square)\n");

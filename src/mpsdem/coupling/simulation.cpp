@@ -36,18 +36,16 @@ Simulation<D>::Simulation(Scene<D> scene)
   for (const auto& b : scene_.bodies) motion_origin_.push_back(b.state.position);  // before any resume
 
   warn_about_gamma();
-  if (D == 3 && scene_.spec.mps.gradient_correction == GradientCorrection::MomentMatrix) {
-    // Measured 2026-12-18: the 3D box of still water with it, floor 0.965 of rho g H, profile 11 % off.
-    warnings_.push_back(
-        "numerics.gradient_correction = \"moment_matrix\" is validated in 2D only: in the 3D hydrostatic box it "
-        "leaves the floor pressure 3.5 % low and the pressure profile 11 % off (docs/validation.md)");
-  }
-  if (D == 3 && scene_.spec.mps.gradient_correction == GradientCorrection::MomentMatrixPairs) {
-    // Measured 2026-12-20: the 3D box of still water with it, floor 1.001 of rho g H, profile 3.9 % off.
-    warnings_.push_back(
-        "numerics.gradient_correction = \"moment_matrix_pairs\" is validated in 2D only: in the 3D hydrostatic box "
-        "the pressure profile is 3.9 % off (3 % by default) and the side walls take 1.5 % too little "
-        "(docs/validation.md)");
+  if (D == 3 && scene_.spec.mps.gradient_correction != GradientCorrection::None) {
+    // Measured in the 3D box of still water (docs/validation.md): per particle (2026-12-18) floor
+    // 0.965 of rho g H, profile 11 % off; pair by pair (2026-12-20) floor 1.001, profile 3.9 % off.
+    const bool pairs = scene_.spec.mps.gradient_correction == GradientCorrection::MomentMatrixPairs;
+    warnings_.push_back(fmt::format(
+        "numerics.gradient_correction = \"{}\" is validated in 2D only: in the 3D hydrostatic box {} "
+        "(docs/validation.md)",
+        gradient_correction_name(scene_.spec.mps.gradient_correction),
+        pairs ? "the pressure profile is 3.9 % off (3 % by default) and the side walls take 1.5 % too little"
+              : "it leaves the floor pressure 3.5 % low and the pressure profile 11 % off"));
   }
   for (const auto& b : scene_.spec.bodies) {
     if (b.release_time >= scene_.spec.time.end) {

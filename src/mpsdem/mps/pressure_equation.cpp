@@ -252,7 +252,7 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
   const std::size_t fb = ps.fluid_begin;
   const std::size_t nf = ps.size() - fb;
   const bool pairs = consistent && params.gradient_correction == GradientCorrection::MomentMatrixPairs;
-  if (pairs && sys.pair_correction.size() != ps.size() - ps.fluid_begin) {
+  if (pairs && sys.pair_correction.size() != nf) {
     throw std::logic_error("assemble_pressure_system: moment_matrix_pairs needs system_divergence first");
   }
   if (consistent) {
