@@ -70,6 +70,10 @@ void print_summary(const Scene<D>& scene) {
     fmt::print("time        end {} s, dt = {} s ({} steps)\n", c.time.end, c.time.dt,
                static_cast<long>(std::ceil(c.time.end / c.time.dt - 1e-9)));
   }
+  if (c.time.settle_until > 0.0) {
+    fmt::print("            the water brought to rest until {} s (velocities decay in {} s)\n", c.time.settle_until,
+               c.time.settle_damping_time);
+  }
   fmt::print("output      frames every {} s, {} probes\n", c.output.interval, c.probes.size());
   for (const auto& p : c.probes) fmt::print("probe       {}\n", describe_probe(scene, p));
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {

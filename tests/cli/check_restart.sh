@@ -12,7 +12,7 @@ failures=0
 fail() { echo "FAIL $*"; failures=$((failures+1)); }
 # The wedge free from the start (no settling hold), so the stop falls in the coupled slide.
 S=(--set numerics.spacing=0.02 --set time.dt= --set time.cfl=0.2 --set time.dt_max=5e-4 --set time.end=0.3
-   --set "bodies[0].release_time=0"
+   --set "bodies[0].release_time=0" --set time.settle_until=0
    --set output.interval=0.05 --set checkpoint.every_steps=40 -q --threads 1)
 
 same_results() {  # $1 $2: run folders

@@ -8,6 +8,7 @@
 
 #include "mpsdem/bodies/hydrodynamic_loads.hpp"
 #include "mpsdem/core/error.hpp"
+#include "mpsdem/coupling/settling.hpp"
 
 namespace mpsdem {
 
@@ -295,6 +296,7 @@ StepReport Simulation<D>::advance(double dt) {
   const bool dry = scene_.particles.fluid_begin == scene_.particles.size();
   if (!dry) r.fluid = fluid_.step(scene_.particles, search_, dt, timer_);
   wall_corrections_ += r.fluid.wall_corrections;
+  damp_fluid_velocities(scene_.particles, settling_factor(scene_.spec.time, time_, dt));
   if (!scene_.bodies.empty()) {
     auto t = timer_.scope(Phase::Bodies);
     step_bodies(dt);

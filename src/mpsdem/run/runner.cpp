@@ -349,6 +349,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
                  {"iterations_max", pr.ppe_max_iterations}};
   j["time_step"] = {{"adaptive", spec.time.adaptive}, {"min_s", result.steps ? pr.dt_min_seen : 0.0},
                     {"max_s", pr.dt_max_seen}};
+  j["settling"] = {{"until_s", spec.time.settle_until}, {"damping_time_s", spec.time.settle_damping_time}};
   j["neighbor_builds"] = sim.neighbors().builds();
   j["warnings"] = sim.warnings();
   nlohmann::json bodies = nlohmann::json::array();

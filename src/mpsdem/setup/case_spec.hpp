@@ -137,6 +137,11 @@ struct TimeSpec {
   double cfl = 0.2;       // dt <= cfl * l0 / max|u|
   double dt_max = 0.0;    // [s]
   double dt_min = 0.0;    // [s]: a step below this stops the run
+  // The still water's start (coupling/settling.hpp): until settle_until the fluid's velocities
+  // decay as du/dt = -u / settle_damping_time, so the lattice's re-packing dies out before the run
+  // proper begins; 0 = no settling.
+  double settle_until = 0.0;          // [s]
+  double settle_damping_time = 5e-3;  // [s]
 };
 
 struct OutputSpec {

@@ -227,6 +227,14 @@ void read_time(TomlReader& t, TimeSpec& s) {
   s.dt_min = t.number("dt_min", 0.0);
   if (s.dt_min < 0.0) t.fail("dt_min", "must be >= 0");
   if (s.adaptive && s.dt_min >= s.dt_max) t.fail("dt_min", "must be smaller than dt_max");
+  s.settle_until = t.number("settle_until", 0.0);
+  if (!(s.settle_until >= 0.0 && s.settle_until < s.end)) {
+    t.fail("settle_until", fmt::format("must be in [0, end) s (got {}, end {} s)", s.settle_until, s.end));
+  }
+  if (t.has("settle_damping_time")) {
+    if (s.settle_until == 0.0) t.fail("settle_damping_time", "has no effect without 'settle_until'");
+    s.settle_damping_time = t.positive("settle_damping_time");
+  }
   t.finish();
 }
 
@@ -658,6 +666,19 @@ void check_fluid_inside_walls(const CaseSpec<D>& c) {
   }
 }
 
+// Water still being brought to rest cannot carry a moving body: each body waits for the settling.
+template <int D>
+void check_bodies_held_while_settling(const CaseSpec<D>& c) {
+  for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+    if (c.bodies[i].release_time < c.time.settle_until) {
+      throw InputError(fmt::format("bodies[{}].release_time", i),
+                       fmt::format("body '{}' would move ({} s) while the water is still damped (time.settle_until {} s): "
+                                   "set release_time >= settle_until",
+                                   c.bodies[i].name, c.bodies[i].release_time, c.time.settle_until));
+    }
+  }
+}
+
 // Every pair of materials that can touch (body-wall, body-body) needs a [[dem.contacts]] entry,
 // and every entry must name materials that exist.
 template <int D>
@@ -752,6 +773,7 @@ CaseSpec<D> read_case(const toml::table& root) {
   if (auto dem = top.optional_table("dem")) read_dem(*dem, c.dem, c.time.adaptive ? c.time.dt_max : c.time.dt);
   top.finish();
   check_fluid_inside_walls(c);
+  check_bodies_held_while_settling(c);
   check_dem_materials(c);
   return c;
 }
