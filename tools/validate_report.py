@@ -37,6 +37,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STUDY_STEPS = ("5e-4", "2.5e-4", "1e-4")  # fixed fluid steps of the time-step study, the smallest last
+# A step 5 % off the smallest one: its difference from it is the scatter of the comparison (any
+# change of the arrangement's history moves the slide this much), reported beside the study.
+STUDY_NEIGHBOUR_STEP = "1.05e-4"
 HEINRICH_COARSE = ["numerics.spacing=0.02", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"]
 # Spacing convergence: each spacing half the last. The slide's step limit is l0 / 20 s (so that the
 # density term's gamma, 0.25, and the CFL number are the same at every spacing), to 1.0 s after the
@@ -786,15 +789,17 @@ def step_comparison(fixed, cfl, out):
     return s
 
 
-def step_study(runs, out):
+def step_study(runs, out, neighbour):
     """The coarse submarine slide at several fluid steps: the drop of the centre of mass against time
-    after the release, each compared with the smallest step's."""
+    after the release, each compared with the smallest step's; neighbour (label, run): a step barely
+    off the smallest, whose difference is reported as the comparison's scatter."""
     curves = []
-    for label, r in runs:
+    for label, r in runs + [neighbour]:
         b = r.csv("bodies/wedge.csv")
         curves.append((label, b["time"] - release_time(r.dir), b["y_m"][0] - b["y_m"]))
     t_end = min(c[1][-1] for c in curves)
     t = np.linspace(0, t_end, 200)
+    scatter = curves.pop()
     ref_label, ref_t, ref_d = curves[-1]
     ref = np.interp(t, ref_t, ref_d)
     s = Section("Heinrich submarine, l0 = 0.02 m: the slide against the fluid time step", runs[-1][1],
@@ -806,6 +811,10 @@ def step_study(runs, out):
         diff = np.abs(np.interp(t, tt, d) - ref).max() / ref.max()
         tol = tolerance("heinrich_submarine", "step_independence")
         s.check(f"{label}: largest difference / largest drop", f"{100 * diff:.2f} %", f"< {pct(tol)}", diff < tol)
+    diff = np.abs(np.interp(t, scatter[1], scatter[2]) - ref).max() / ref.max()
+    s.check(f"{scatter[0]} (5 % off the smallest step: the comparison's scatter): largest difference / largest drop",
+            f"{100 * diff:.2f} %", "-", None)
+    s.others += [r for _, r in runs[:-1]] + [neighbour[1]]
 
     def draw(ax):
         for label, tt, d in curves:
@@ -1094,7 +1103,7 @@ def main():
     runs["standing_wave"] = Run("standing_wave", "standing_wave/case.toml", [], run_root)
     runs["qiu"] = Run("qiu", "floating_block/qiu2017.toml", [], run_root)
     if not args.quick:
-        for dt in STUDY_STEPS:
+        for dt in STUDY_STEPS + (STUDY_NEIGHBOUR_STEP,):
             runs[f"sub_0.02_dt{dt}"] = Run(f"sub_0.02_dt{dt}", "heinrich_submarine/case.toml",
                                            ["numerics.spacing=0.02", f"time.dt={dt}", "time.end=1.0"], run_root)
         # Ended where the coarse run ends (1.8 s after the release): the wedge lands at ~1.3 s and
@@ -1156,9 +1165,10 @@ def main():
          lambda: heinrich(runs["sub_0.01_cfl"], out, "submarine", 0.49, 0.27, 0.01, "_cfl")),
         ("step_comparison", ["sub_0.01", "sub_0.01_cfl"],
          lambda: step_comparison(runs["sub_0.01"], runs["sub_0.01_cfl"], out)),
-        ("step_study", ["sub_0.02"] + [f"sub_0.02_dt{dt}" for dt in STUDY_STEPS],
+        ("step_study", ["sub_0.02"] + [f"sub_0.02_dt{dt}" for dt in STUDY_STEPS + (STUDY_NEIGHBOUR_STEP,)],
          lambda: step_study([("CFL 0.2, dt <= 5e-4 s", runs["sub_0.02"])] +
-                            [(f"dt = {dt} s", runs[f"sub_0.02_dt{dt}"]) for dt in STUDY_STEPS], out)),
+                            [(f"dt = {dt} s", runs[f"sub_0.02_dt{dt}"]) for dt in STUDY_STEPS], out,
+                            (f"dt = {STUDY_NEIGHBOUR_STEP} s", runs[f"sub_0.02_dt{STUDY_NEIGHBOUR_STEP}"]))),
         ("aer_0.01", ["aer_0.01"], lambda: heinrich(runs["aer_0.01"], out, "subaerial", 0.40, 0.36, 0.01)),
         ("standing_wave_0.005", ["standing_wave_0.005"],
          lambda: standing_wave(runs["standing_wave_0.005"], out, "_0.005")),
