@@ -27,7 +27,8 @@ TEST(Heinrich, SlideIndependentOfTheFluidStep) {
   const double fine = drop_after_release({"time.dt=1e-4", "time.end=1.0"});
   std::printf("drop 0.8 s after the release: CFL 0.2 (dt <= 5e-4 s) %.4f m, dt = 1e-4 s %.4f m (%+.2f %%)\n", cfl,
               fine, 100 * (cfl - fine) / fine);
-  // Target 1 %; measured 0.2528 vs 0.2542 m with dt = 5e-4 s: held at the guard (3 %).
+  // Target 1 %; measured (water settled before the release, 2026-12-22) 0.2819 vs 0.2772 m (+1.69 %):
+  // held at the guard (3 %). What is left is eq. 8's density term (docs/validation.md).
   EXPECT_NEAR(cfl, fine, testing::tolerance("heinrich_submarine", "step_independence", "guard") * fine);
 }
 
