@@ -10,9 +10,10 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 failures=0
 fail() { echo "FAIL $*"; failures=$((failures+1)); }
-# The wedge free from the start (no settling hold), so the stop falls in the coupled slide.
+# The water settled and the wedge held for 0.05 s only (100 steps), so the stop after 150 steps falls
+# in the coupled slide and the signals at random moments in the settling or the slide.
 S=(--set numerics.spacing=0.02 --set time.dt= --set time.cfl=0.2 --set time.dt_max=5e-4 --set time.end=0.3
-   --set "bodies[0].release_time=0" --set time.settle_until=0
+   --set "bodies[0].release_time=0.05" --set time.settle_until=0.05
    --set output.interval=0.05 --set checkpoint.every_steps=40 -q --threads 1)
 
 same_results() {  # $1 $2: run folders
