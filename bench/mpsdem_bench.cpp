@@ -32,10 +32,10 @@ const std::map<std::string, Scenario>& scenarios() {
       {"dam_break_200k", {"dam_break_1x2.toml", {"numerics.spacing=0.00316"}, 20}},
       // The paper's case at its resolution and steps (fluid 1e-4 s, DEM 1e-6 s): 1000 steps = 0.1 s,
       // the wedge free from the start (no settling hold) so that every step has DEM contact.
-      {"heinrich_submarine", {"../../cases/heinrich_submarine/case.toml", {"bodies[0].release_time=0"}, 1000}},
+      {"heinrich_submarine", {"../../cases/heinrich_submarine/case.toml", {"bodies[0].release_time=0", "time.settle_until=0"}, 1000}},
       {"heinrich_submarine_cfl",
        {"../../cases/heinrich_submarine/case.toml",
-        {"bodies[0].release_time=0", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"}, 200}},
+        {"bodies[0].release_time=0", "time.settle_until=0", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"}, 200}},
       {"hydrostatic_3d_100k", {"../../cases/hydrostatic_3d/case.toml", {"numerics.spacing=0.00215"}, 10}},
   };
   return s;
