@@ -607,13 +607,12 @@ def two_slides(run, out, l0):
                 "(mu = 0.27) catches the front one (mu = 0.5) and pushes it. No measured data: checked are the "
                 "contact between them on the ramp (before the front one lands), the overlaps (< 0.1 l0, with the "
                 "walls or with each other), no water inside either wedge or behind the ramp, the front wedge "
-                "landed (lowest corner drop 0.24 m within one l0) and at rest at the end, and the wedges' kinetic "
-                "energy never above the work of their submerged weights (water and contact only take energy away). "
-                "The rear wedge mostly stops on the slope against the front one, but sometimes climbs onto it and "
-                "tumbles over it (4 of 16 runs differing only in dt_max, 2026-12-22): its final speed is shown, "
-                "not judged.")
-    t_corner, t_overlap, t_speed, t_energy = (tolerance("two_slides", k)
-                                              for k in ("corner_drop", "overlap", "final_speed", "energy_excess"))
+                "landed (lowest corner drop 0.24 m within one l0), and the wedges' kinetic energy never above the "
+                "work of their submerged weights (water and contact only take energy away). The rear wedge stops on "
+                "the slope against the front one, or climbs onto it and tumbles over it, knocking it into motion "
+                "again (the front one still moving at 2.0 s in 3 of 5 runs differing only in dt_max, 2026-12-23): "
+                "the final speeds are shown, not judged.")
+    t_corner, t_overlap, t_energy = (tolerance("two_slides", k) for k in ("corner_drop", "overlap", "energy_excess"))
     rows = {name: run.csv(f"bodies/{name}.csv") for name in ("front", "rear")}
     info = run.info()
     props = {b["name"]: b for b in info["bodies"]}
@@ -644,7 +643,7 @@ def two_slides(run, out, l0):
         if name == "front":
             s.check("front: drop of the lowest corner at the end", f"{low[0] - low[-1]:.4f} m",
                     f"0.24 m +- {t_corner * l0:g}", abs(low[0] - low[-1] - 0.24) <= t_corner * l0)
-            s.check("front: final speed", f"{speed:.2e} m/s", f"< {t_speed:g} m/s", speed < t_speed)
+            s.check("front: final speed", f"{speed:.2e} m/s", "(not judged: see above)", None)
         else:
             s.check("rear: lowest corner at the end", f"y = {low[-1]:.3f} m", "", None)
             s.check("rear: final speed", f"{speed:.2e} m/s", "(not judged: see above)", None)

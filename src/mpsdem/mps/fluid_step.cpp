@@ -1,5 +1,7 @@
 #include "mpsdem/mps/fluid_step.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "mpsdem/core/error.hpp"
@@ -35,9 +37,14 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
   u_star_.resize(n);
   grad_p_.resize(n);
   div_.resize(n);
+  solid_x_.resize(fb);
 
   // 1. Explicit part: u* = u + dt (nu lap u + g), r* = r + dt u*  (solids keep their velocity,
-  //    which is how a moving wall enters the viscous term and the divergence of eq. 8).
+  //    which is how a moving wall enters the viscous term and the divergence of eq. 8). The solids
+  //    are carried to r + dt v as well, for the rest of the step: n* of eq. 8's density term is
+  //    the arrangement at the step's end, and a moving wall left where it was reads as a density
+  //    error of order |v| dt / l0 beside it, a pressure of order gamma rho |v| l0 / dt that pulls
+  //    the body along and grows with the step (docs/theory.md, "Moving walls in n*").
   {
     auto t = timer.scope(Phase::Neighbors);
     stats.neighbor_rebuild = search.update(ps.x);
@@ -52,6 +59,8 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
     for (std::size_t i = 0; i < n; ++i) {
       if (i < fb) {
         u_star_[i] = ps.v[i];
+        solid_x_[i] = ps.x[i];
+        ps.x[i] += dt * ps.v[i];
         continue;
       }
       u_star_[i] = ps.v[i] + dt * (nu * u_star_[i] + g);
@@ -157,6 +166,8 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
       ps.x[i] += dt * du;
     }
     if (params_.wall_guard) stats.wall_corrections = keep_fluid_off_walls(ps, near, params_.spacing);
+    // The bodies' own step places their particles from the poses it integrates.
+    std::copy(solid_x_.begin(), solid_x_.end(), ps.x.begin());
   }
   return stats;
 }

@@ -46,6 +46,7 @@ class FluidSolver {
   std::vector<Vec<D>> u_star_;  // holds lap u until u* is formed
   std::vector<Vec<D>> grad_p_;  // also the matrix-free PPE product's scratch during the solve
   std::vector<double> div_;
+  std::vector<Vec<D>> solid_x_;  // the solids' positions at the start of the step (restored at its end)
 };
 
 }  // namespace mpsdem
