@@ -1,6 +1,6 @@
 // The lattice-fit warning: a tank that is not a whole number of spacings long leaves a gap (or
 // packs the fluid) at its far wall, which `mpsdem check` and `mpsdem run` report; a tank that fits,
-// and a ramp meeting a wall, give no warning.
+// and a ramp meeting a wall, give no warning; a body's faces are checked as the walls' are.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -12,8 +12,9 @@
 namespace mpsdem {
 namespace {
 
-std::vector<std::string> warnings_2d(const std::string& walls_and_water, double spacing) {
-  const std::string text = testing::case_head_2d(spacing) + walls_and_water;
+std::vector<std::string> warnings_2d(const std::string& walls_and_water, double spacing,
+                                     const std::string& numerics_extra = "") {
+  const std::string text = testing::case_head_2d(spacing, numerics_extra) + walls_and_water;
   return lattice_fit_warnings(build_scene(read_case<2>(toml::parse(text))));
 }
 
@@ -60,6 +61,38 @@ points = [[0.0, 0.3], [0.3, 0.0]]
 polygon = [[0.0, 0.3], [0.3, 0.0], [0.8, 0.0], [0.8, 0.3]]
 )";
   EXPECT_TRUE(warnings_2d(ramp, 0.01).empty());
+}
+
+// A tank that fits at both spacings, with a block 0.1 m wide in the water (x = 0.21 to 0.31 m).
+std::string tank_with_block() {
+  return tank("0.4") + R"(
+[[bodies]]
+name = "block"
+polygon = [[0.21, 0.02], [0.31, 0.02], [0.31, 0.16], [0.21, 0.16]]
+density = 2000.0
+)";
+}
+
+TEST(LatticeFit, ABodyFaceOffTheLatticeIsReportedAndTheAnchorFitsItAtAnySpacing) {
+  // The block's sides lie on nodes at l0 = 0.02 m (cell centres at 0.01 + 0.02 k), so the water
+  // stands 1 l0 off them, a 0.5 l0 gap; at l0 = 0.01 m the nodes 0.205 / 0.215 m fit them.
+  const auto gap = warnings_2d(tank_with_block(), 0.02);
+  ASSERT_EQ(gap.size(), 2u);
+  for (const auto& w : gap) {
+    EXPECT_NE(w.find("body 'block'"), std::string::npos) << w;
+    EXPECT_NE(w.find("0.5 l0 gap"), std::string::npos) << w;
+  }
+  const auto names_face = [](const std::string& w, const char* face) { return w.find(face) != std::string::npos; };
+  EXPECT_TRUE(names_face(gap[0], "x = 0.21 m") || names_face(gap[1], "x = 0.21 m"));
+  EXPECT_TRUE(names_face(gap[0], "x = 0.31 m") || names_face(gap[1], "x = 0.31 m"));
+  EXPECT_TRUE(warnings_2d(tank_with_block(), 0.01).empty());
+  // The cells' corners through x = 0.21 m and the floor: the block fits at both spacings; at
+  // 0.02 m the tank's end walls (0.21 and 0.19 m away: 10.5 and 9.5 spacings) then do not.
+  const std::string anchor = "lattice_anchor = [0.21, 0.0]";
+  EXPECT_TRUE(warnings_2d(tank_with_block(), 0.01, anchor).empty());
+  const auto walls = warnings_2d(tank_with_block(), 0.02, anchor);
+  ASSERT_EQ(walls.size(), 2u);
+  for (const auto& w : walls) EXPECT_NE(w.find("wall 'tank'"), std::string::npos) << w;
 }
 
 }  // namespace

@@ -10,11 +10,11 @@ namespace mpsdem {
 
 namespace {
 
-// An axis-aligned wall face: the plane x[axis] = at, the fluid on the side `side` (+1 or -1), over
-// the box [lo, hi] in the other coordinates.
+// An axis-aligned face of a wall or a body (`solid`, e.g. "wall 'tank'"): the plane x[axis] = at,
+// the fluid on the side `side` (+1 or -1), over the box [lo, hi] in the other coordinates.
 template <int D>
 struct Face {
-  std::string wall;
+  std::string solid;
   int axis;
   double at;
   int side;
@@ -22,14 +22,14 @@ struct Face {
 };
 
 template <int D>
-std::vector<Face<D>> axis_aligned_faces(const WallSpec<D>& w) {
+std::vector<Face<D>> axis_aligned_faces(const WallSpec<D>& w, const char* solid = "wall") {
   std::vector<Face<D>> faces;
   const double inf = std::numeric_limits<double>::infinity();
   if (w.type == WallSpec<D>::Type::BoxTank) {
     for (int a = 0; a < D; ++a) {
       for (int s : {+1, -1}) {
         if (a == D - 1 && s < 0) continue;  // open at the top
-        Face<D> f{w.name, a, s > 0 ? w.min[a] : w.max[a], s, w.min, w.max};
+        Face<D> f{fmt::format("wall '{}'", w.name), a, s > 0 ? w.min[a] : w.max[a], s, w.min, w.max};
         faces.push_back(f);
       }
     }
@@ -64,9 +64,43 @@ std::vector<Face<D>> axis_aligned_faces(const WallSpec<D>& w) {
       lo[1] = w.y_range[0];
       hi[1] = w.y_range[1];
     }
-    faces.push_back(Face<D>{w.name, axis, p[axis2], fluid[axis2] > 0 ? +1 : -1, lo, hi});
+    faces.push_back(Face<D>{fmt::format("{} '{}'", solid, w.name), axis, p[axis2], fluid[axis2] > 0 ? +1 : -1, lo, hi});
   }
   return faces;
+}
+
+// A body's axis-aligned faces, the fluid outside: a polygon (a 3D prism's profile) as a closed
+// polyline with the fluid on its outer side; a box not turned at the start by its six faces.
+template <int D>
+std::vector<Face<D>> axis_aligned_faces(const BodySpec<D>& b) {
+  if (b.shape == BodySpec<D>::Shape::Box) {
+    std::vector<Face<D>> faces;
+    if (b.rotation_angle != 0.0) return faces;
+    for (int a = 0; a < D; ++a) {
+      for (int s : {-1, +1}) faces.push_back(Face<D>{fmt::format("body '{}'", b.name), a, s < 0 ? b.min[a] : b.max[a], s, b.min, b.max});
+    }
+    return faces;
+  }
+  WallSpec<D> outline;
+  outline.name = b.name;
+  outline.closed = true;
+  std::vector<Vec<2>> pts;
+  if constexpr (D == 2) {
+    outline.points = b.polygon;
+    pts = b.polygon;
+  } else {
+    outline.profile = b.profile;
+    outline.y_range = b.y_range;
+    pts = b.profile;
+  }
+  double twice_area = 0.0;  // > 0: counter-clockwise, the inside on each edge's left
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec<2>& p = pts[i];
+    const Vec<2>& q = pts[(i + 1) % pts.size()];
+    twice_area += p.x() * q.y() - q.x() * p.y();
+  }
+  outline.fluid_left = twice_area < 0.0;
+  return axis_aligned_faces(outline, "body");
 }
 
 }  // namespace
@@ -77,34 +111,39 @@ std::vector<std::string> lattice_fit_warnings(const Scene<D>& scene) {
   const double l0 = scene.spec.mps.spacing;
   static const char* axes = "xyz";
   std::vector<std::string> out;
+  std::vector<Face<D>> faces;
   for (const auto& wall : scene.spec.walls) {
-    for (const auto& f : axis_aligned_faces(wall)) {
-      // Along the face: the vertical for a side wall, x for a floor. Fluid touching the face over
-      // less than a few spacings of it (where a ramp meets the face) is shaped by the other wall.
-      const int along = f.axis == D - 1 ? 0 : D - 1;
-      double nearest = std::numeric_limits<double>::infinity();
-      double from = nearest, to = -nearest;
-      for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
-        const double s = f.side * (ps.x[i][f.axis] - f.at);
-        if (s <= 0.0 || s >= 2.0 * l0) continue;
-        bool inside = true;
-        for (int a = 0; a < D; ++a) {
-          if (a != f.axis && (ps.x[i][a] < f.lo[a] || ps.x[i][a] > f.hi[a])) inside = false;
-        }
-        if (!inside) continue;
-        nearest = std::min(nearest, s);
-        from = std::min(from, ps.x[i][along]);
-        to = std::max(to, ps.x[i][along]);
+    for (auto& f : axis_aligned_faces(wall)) faces.push_back(std::move(f));
+  }
+  for (const auto& body : scene.spec.bodies) {
+    for (auto& f : axis_aligned_faces(body)) faces.push_back(std::move(f));
+  }
+  for (const auto& f : faces) {
+    // Along the face: the vertical for a side wall, x for a floor. Fluid touching the face over
+    // less than a few spacings of it (where a ramp meets the face) is shaped by the other wall.
+    const int along = f.axis == D - 1 ? 0 : D - 1;
+    double nearest = std::numeric_limits<double>::infinity();
+    double from = nearest, to = -nearest;
+    for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+      const double s = f.side * (ps.x[i][f.axis] - f.at);
+      if (s <= 0.0 || s >= 2.0 * l0) continue;
+      bool inside = true;
+      for (int a = 0; a < D; ++a) {
+        if (a != f.axis && (ps.x[i][a] < f.lo[a] || ps.x[i][a] > f.hi[a])) inside = false;
       }
-      if (!std::isfinite(nearest) || to - from < 4.0 * l0 || std::abs(nearest - 0.5 * l0) <= 0.05 * l0) continue;
-      out.push_back(fmt::format(
-          "wall '{}': the fluid's nearest particles lie {:.3g} l0 from its face at {} = {:g} m (0.5 l0 when the "
-          "lattice fits): the water {} when the run starts; make the distance between walls a whole number of "
-          "spacings, or move numerics.lattice_origin",
-          f.wall, nearest / l0, axes[f.axis], f.at,
-          nearest > 0.5 * l0 ? fmt::format("leaves a {:.2g} l0 gap there and slumps into it", nearest / l0 - 0.5)
-                             : "is packed against it"));
+      if (!inside) continue;
+      nearest = std::min(nearest, s);
+      from = std::min(from, ps.x[i][along]);
+      to = std::max(to, ps.x[i][along]);
     }
+    if (!std::isfinite(nearest) || to - from < 4.0 * l0 || std::abs(nearest - 0.5 * l0) <= 0.05 * l0) continue;
+    out.push_back(fmt::format(
+        "{}: the fluid's nearest particles lie {:.3g} l0 from its face at {} = {:g} m (0.5 l0 when the "
+        "lattice fits): the water {} when the run starts; make the distance between faces a whole number of "
+        "spacings, or put numerics.lattice_anchor on this face",
+        f.solid, nearest / l0, axes[f.axis], f.at,
+        nearest > 0.5 * l0 ? fmt::format("leaves a {:.2g} l0 gap there and slumps into it", nearest / l0 - 0.5)
+                           : "is packed against it"));
   }
   return out;
 }

@@ -3,7 +3,8 @@
 // particle's cell face on a wall only where the wall lies half a spacing from a lattice node; a
 // tank whose walls are not a whole number of spacings apart leaves a gap at the far wall (or packs
 // the fluid against it), and the water slumps into the gap when the run starts. Checked on the
-// walls' axis-aligned faces that touch fluid; reported as warnings (the case may mean it).
+// walls' and the bodies' axis-aligned faces that touch fluid; reported as warnings (the case may mean
+// it). numerics.lattice_anchor puts the cells' faces through a chosen point at any spacing.
 #include <string>
 #include <vector>
 

@@ -183,8 +183,14 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   if (!(c.fluid_clearance >= 0.0 && c.fluid_clearance < 1.5)) {
     t.fail("fluid_clearance", fmt::format("must be in [0, 1.5) particle spacings (got {})", c.fluid_clearance));
   }
-  // Fluid particles at cell centres: (k + 1/2) l0 from the origin.
-  c.lattice_origin = t.vec<D>("lattice_origin", Vec<D>::Constant(0.5 * m.spacing));
+  // Fluid particles at cell centres: (k + 1/2) l0 from the origin. An anchor is a corner of the
+  // cells, so a face through it stays half a spacing from the water at any spacing.
+  if (t.has("lattice_origin") && t.has("lattice_anchor")) {
+    t.fail("lattice_anchor", "give lattice_origin or lattice_anchor, not both (origin = anchor + l0/2)");
+  }
+  c.lattice_origin = t.has("lattice_anchor")
+                         ? Vec<D>(t.vec<D>("lattice_anchor").array() + 0.5 * m.spacing)
+                         : t.vec<D>("lattice_origin", Vec<D>::Constant(0.5 * m.spacing));
   c.neighbor_skin = t.number("neighbor_skin", 0.2);
   if (!(c.neighbor_skin >= 0.0 && c.neighbor_skin <= 2.0)) {
     t.fail("neighbor_skin", fmt::format("must be in [0, 2] particle spacings (got {})", c.neighbor_skin));
