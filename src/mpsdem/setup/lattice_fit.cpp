@@ -76,8 +76,9 @@ std::vector<Face<D>> axis_aligned_faces(const BodySpec<D>& b) {
   if (b.shape == BodySpec<D>::Shape::Box) {
     std::vector<Face<D>> faces;
     if (b.rotation_angle != 0.0) return faces;
+    const std::string solid = fmt::format("body '{}'", b.name);
     for (int a = 0; a < D; ++a) {
-      for (int s : {-1, +1}) faces.push_back(Face<D>{fmt::format("body '{}'", b.name), a, s < 0 ? b.min[a] : b.max[a], s, b.min, b.max});
+      for (int s : {-1, +1}) faces.push_back(Face<D>{solid, a, s < 0 ? b.min[a] : b.max[a], s, b.min, b.max});
     }
     return faces;
   }
