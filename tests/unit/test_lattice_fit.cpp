@@ -1,8 +1,10 @@
 // The lattice-fit warning: a tank that is not a whole number of spacings long leaves a gap (or
 // packs the fluid) at its far wall, which `mpsdem check` and `mpsdem run` report; a tank that fits,
-// and a ramp meeting a wall, give no warning; a body's faces are checked as the walls' are.
+// and a ramp meeting a wall, give no warning; a body's faces are checked as the walls' are; and
+// lattice nodes on a body's outline get fluid, whatever the round-off.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "mpsdem/setup/lattice_fit.hpp"
@@ -93,6 +95,32 @@ TEST(LatticeFit, ABodyFaceOffTheLatticeIsReportedAndTheAnchorFitsItAtAnySpacing)
   const auto walls = warnings_2d(tank_with_block(), 0.02, anchor);
   ASSERT_EQ(walls.size(), 2u);
   for (const auto& w : walls) EXPECT_NE(w.find("wall 'tank'"), std::string::npos) << w;
+}
+
+// A body whose top face (y = 0.15 m) runs through lattice nodes: those nodes get fluid, as nodes on
+// a wall's line do, whatever round-off the lattice's origin brings (anchors whole spacings apart
+// give the same nodes, computed differently: before the outline's margin some were kept, some not).
+TEST(LatticePlacement, NodesOnABodysOutlineGetFluidWhateverTheOrigin) {
+  const std::string block = tank("0.4") + R"(
+[[bodies]]
+name = "block"
+polygon = [[0.1, 0.04], [0.3, 0.04], [0.3, 0.15], [0.1, 0.15]]
+density = 2000.0
+)";
+  std::size_t first = 0;
+  for (const char* anchor : {"[0.0, 0.0]", "[0.52, 0.14]", "[-3.1, 7.3]", "[0.1, -0.06]"}) {
+    const std::string text = testing::case_head_2d(0.02, std::string("lattice_anchor = ") + anchor) + block;
+    const Scene<2> scene = build_scene(read_case<2>(toml::parse(text)));
+    const auto& ps = scene.particles;
+    std::size_t on_top = 0;
+    for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+      on_top += std::abs(ps.x[i].y() - 0.15) < 1e-9 && ps.x[i].x() > 0.1 && ps.x[i].x() < 0.3;
+    }
+    EXPECT_EQ(on_top, 10u) << "anchor " << anchor;  // x = 0.11, 0.13, ..., 0.29 m
+    const std::size_t fluid = ps.size() - ps.fluid_begin;
+    if (first == 0) first = fluid;
+    EXPECT_EQ(fluid, first) << "anchor " << anchor;
+  }
 }
 
 }  // namespace

@@ -437,6 +437,25 @@ bool inside_body(const BodySpec<D>& b, const Mat<D>& rot, const Vec<D>& p, doubl
   return true;
 }
 
+// Within tol of the body's drawn outline (its surface), on either side.
+template <int D>
+bool on_body_outline(const BodySpec<D>& b, const Mat<D>& rot, const Vec<D>& p, double tol) {
+  if (b.shape == BodySpec<D>::Shape::Box) return inside_body(b, rot, p, tol) && !inside_body(b, rot, p, -tol);
+  const auto near_edges = [tol](const std::vector<Vec<2>>& poly, const Vec<2>& q) {
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      if (distance_to_segment(q, poly[j], poly[i]) <= tol) return true;
+    }
+    return false;
+  };
+  if constexpr (D == 2) {
+    return near_edges(b.polygon, p);
+  } else {
+    if (!inside_body(b, rot, p, tol)) return false;
+    return std::abs(p[1] - b.y_range[0]) <= tol || std::abs(p[1] - b.y_range[1]) <= tol ||
+           near_edges(b.profile, Vec<2>(p[0], p[2]));
+  }
+}
+
 // Mass, centre of mass and inertia of a uniform body.
 template <int D>
 void mass_properties(const BodySpec<D>& b, RigidBody<D>& body) {
@@ -725,10 +744,15 @@ Scene<D> build_scene(const CaseSpec<D>& spec) {
   for (const auto& [p, v] : fluid_nodes(spec)) {
     if (clearance > 0.0 && solids.any_within(p, clearance)) continue;
     if (!spec.bodies.empty() && in_narrow_gap(p)) continue;
+    // A node on a body's outline (to round-off) gets fluid, as one on a wall's line does (its cell
+    // half in the solid either way). Without the margin, round-off in the lattice's origin decided
+    // it node by node (Heinrich's wedge top at l0 = 0.02 m: 0, 5 or 7 of its 25 nodes kept, and the
+    // slide's drop at 0.8 s moved by up to 11 %).
     bool in_body = false;
     for (std::size_t b = 0; b < spec.bodies.size() && !in_body; ++b) {
       Vec<D> q = p - scene.initial_shift[b];  // the body outline as placed
-      in_body = inside_body(spec.bodies[b], body_rotation[b], q, 0.0);
+      in_body = inside_body(spec.bodies[b], body_rotation[b], q, 0.0) &&
+                !on_body_outline(spec.bodies[b], body_rotation[b], q, 1e-6 * l0);
     }
     if (in_body) continue;
     ps.add(p, Kind::Fluid);
