@@ -27,8 +27,10 @@ TEST(Heinrich, SlideIndependentOfTheFluidStep) {
   const double fine = drop_after_release({"time.dt=1e-4", "time.end=1.0"});
   std::printf("drop 0.8 s after the release: CFL 0.2 (dt <= 5e-4 s) %.4f m, dt = 1e-4 s %.4f m (%+.2f %%)\n", cfl,
               fine, 100 * (cfl - fine) / fine);
-  // Target 1 %; measured (water settled before the release, 2026-12-22) 0.2819 vs 0.2772 m (+1.69 %):
-  // held at the guard (3 %). What is left is eq. 8's density term (docs/validation.md).
+  // Target 1 %; measured 2026-12-23 (the wedge's top row of water kept, the lattice on its front
+  // face) 0.2928 vs 0.2946 m (-0.61 %), within the scatter of steps 5 % apart (about 1 %), so held
+  // at the guard (3 %); the report's 2.5e-4 s row and the l0 = 0.01 m comparison still miss 1 %
+  // (docs/validation.md, "The gap at the wedge's front face, the water on its top").
   EXPECT_NEAR(cfl, fine, testing::tolerance("heinrich_submarine", "step_independence", "guard") * fine);
 }
 
