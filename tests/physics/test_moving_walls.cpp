@@ -12,6 +12,7 @@
 
 #include "mpsdem/coupling/simulation.hpp"
 #include "mpsdem/setup/read_case.hpp"
+#include "support/case_text.hpp"
 
 namespace mpsdem {
 namespace {
@@ -19,21 +20,7 @@ namespace {
 // A square of water 0.4 m wide around a neutral square block 0.12 m wide (faces half a spacing
 // from the lattice), all moving at `speed` along x; a tank far away closes the domain.
 std::string carried_block(double speed) {
-  return fmt::format(R"(
-[case]
-dimension = 2
-[fluid]
-density = 1000.0
-viscosity = 1.0e-6
-[physics]
-gravity = [0.0, 0.0]
-[numerics]
-spacing = 0.02
-[time]
-end = 0.02
-dt = 1.0e-3
-[output]
-interval = 0.02
+  return testing::case_head_2d(0.02, "", "[0.0, 0.0]") + fmt::format(R"(
 [[walls]]
 name = "far"
 points = [[-1.0, 2.0], [-1.0, -1.0], [2.0, -1.0], [2.0, 2.0]]
@@ -73,7 +60,7 @@ TEST(MovingWalls, CarriedWithTheWaterTheyFeelNothing) {
   const Carried still = carry(0.0), moving = carry(0.5);
   // At rest the lattice is at n0 everywhere inside: no pressure at all.
   EXPECT_LT(still.largest_pressure, 1e-6);
-  // Carried at 0.5 m/s (|v| dt = 0.025 l0 a step): the same to round-off. The scale of the error
+  // Carried at 0.5 m/s for 0.1 s (|v| dt = 0.025 l0 a step): the same to round-off. The scale of the error
   // this guards against: gamma rho |v| l0 / dt = 100 Pa, about 12 N/m on the block.
   EXPECT_LT(moving.largest_pressure, 1e-3);
   EXPECT_LT(moving.largest_load, 1e-4);

@@ -6,7 +6,8 @@
 namespace mpsdem::testing {
 
 // `numerics_extra`: more lines of the [numerics] table.
-inline std::string case_head_2d(double spacing, const std::string& numerics_extra = "") {
+inline std::string case_head_2d(double spacing, const std::string& numerics_extra = "",
+                                const std::string& gravity = "[0.0, -9.81]") {
   return R"(
 [case]
 dimension = 2
@@ -14,7 +15,7 @@ dimension = 2
 density = 1000.0
 viscosity = 1.0e-6
 [physics]
-gravity = [0.0, -9.81]
+gravity = )" + gravity + R"(
 [numerics]
 spacing = )" + std::to_string(spacing) + "\n" + numerics_extra + R"(
 [time]
