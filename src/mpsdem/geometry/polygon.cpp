@@ -18,11 +18,18 @@ double distance_to_segment(const Vec<2>& p, const Vec<2>& a, const Vec<2>& b) {
   return (a + t * ab - p).norm();
 }
 
+bool near_polygon_outline(const std::vector<Vec<2>>& poly, const Vec<2>& p, double tol) {
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    if (distance_to_segment(p, poly[j], poly[i]) <= tol) return true;
+  }
+  return false;
+}
+
 bool point_in_polygon(const std::vector<Vec<2>>& poly, const Vec<2>& p, double tol) {
+  if (near_polygon_outline(poly, p, tol)) return true;
   bool inside = false;
   const std::size_t n = poly.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    if (distance_to_segment(p, poly[j], poly[i]) <= tol) return true;
     const Vec<2>& a = poly[i];
     const Vec<2>& b = poly[j];
     if ((a.y() > p.y()) != (b.y() > p.y())) {

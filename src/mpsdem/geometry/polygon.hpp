@@ -14,6 +14,9 @@ bool point_in_polygon(const std::vector<Vec<2>>& poly, const Vec<2>& p, double t
 
 double distance_to_segment(const Vec<2>& p, const Vec<2>& a, const Vec<2>& b);
 
+// Within tol of the closed polygon's outline, on either side.
+bool near_polygon_outline(const std::vector<Vec<2>>& poly, const Vec<2>& p, double tol);
+
 // True when the open segments ab and cd cross at a single interior point (touching is not crossing).
 bool segments_cross(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c, const Vec<2>& d);
 

@@ -441,18 +441,12 @@ bool inside_body(const BodySpec<D>& b, const Mat<D>& rot, const Vec<D>& p, doubl
 template <int D>
 bool on_body_outline(const BodySpec<D>& b, const Mat<D>& rot, const Vec<D>& p, double tol) {
   if (b.shape == BodySpec<D>::Shape::Box) return inside_body(b, rot, p, tol) && !inside_body(b, rot, p, -tol);
-  const auto near_edges = [tol](const std::vector<Vec<2>>& poly, const Vec<2>& q) {
-    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-      if (distance_to_segment(q, poly[j], poly[i]) <= tol) return true;
-    }
-    return false;
-  };
   if constexpr (D == 2) {
-    return near_edges(b.polygon, p);
+    return near_polygon_outline(b.polygon, p, tol);
   } else {
     if (!inside_body(b, rot, p, tol)) return false;
     return std::abs(p[1] - b.y_range[0]) <= tol || std::abs(p[1] - b.y_range[1]) <= tol ||
-           near_edges(b.profile, Vec<2>(p[0], p[2]));
+           near_polygon_outline(b.profile, Vec<2>(p[0], p[2]), tol);
   }
 }
 

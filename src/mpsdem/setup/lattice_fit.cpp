@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mpsdem/geometry/polygon.hpp"
+
 namespace mpsdem {
 
 namespace {
@@ -85,22 +87,15 @@ std::vector<Face<D>> axis_aligned_faces(const BodySpec<D>& b) {
   WallSpec<D> outline;
   outline.name = b.name;
   outline.closed = true;
-  std::vector<Vec<2>> pts;
+  // Counter-clockwise (positive area): the inside on each edge's left, the fluid on its right.
   if constexpr (D == 2) {
     outline.points = b.polygon;
-    pts = b.polygon;
+    outline.fluid_left = polygon_area(b.polygon) < 0.0;
   } else {
     outline.profile = b.profile;
     outline.y_range = b.y_range;
-    pts = b.profile;
+    outline.fluid_left = polygon_area(b.profile) < 0.0;
   }
-  double twice_area = 0.0;  // > 0: counter-clockwise, the inside on each edge's left
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const Vec<2>& p = pts[i];
-    const Vec<2>& q = pts[(i + 1) % pts.size()];
-    twice_area += p.x() * q.y() - q.x() * p.y();
-  }
-  outline.fluid_left = twice_area < 0.0;
   return axis_aligned_faces(outline, "body");
 }
 
