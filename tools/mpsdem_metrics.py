@@ -136,6 +136,24 @@ def fit_damped_cosine(t, y, period_guess):
             "offset": float(p[2]), "rms_residual": float(np.sqrt(cost / len(t)))}
 
 
+def harmonic_heights(t, y, period, harmonics=3):
+    """Least-squares fit of y(t) = c + sum_n (a_n cos(n w t) + b_n sin(n w t)), n = 1..harmonics,
+    w = 2 pi / period, over the samples given (whole periods of them): the wave height of each
+    harmonic, 2 sqrt(a_n^2 + b_n^2). Linear wave theory's height is the first harmonic's; the
+    crest-to-trough range of the samples rides on their noise (each period's highest and lowest
+    sample), the fit does not. Returns dict: heights (list, n = 1..harmonics), mean (c),
+    rms_residual, fitted (the fit at t). Raises ValueError with fewer samples than 2 harmonics + 2."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    if len(t) < 2 * harmonics + 2 or len(t) != len(y):
+        raise ValueError("harmonic_heights: need at least 2 harmonics + 2 samples of t and y")
+    w = 2 * np.pi / period
+    x = np.column_stack([np.ones_like(t)] + [f(n * w * t) for n in range(1, harmonics + 1) for f in (np.cos, np.sin)])
+    c = np.linalg.lstsq(x, y, rcond=None)[0]
+    heights = [float(2 * np.hypot(c[2 * n - 1], c[2 * n])) for n in range(1, harmonics + 1)]
+    return {"heights": heights, "mean": float(c[0]), "rms_residual": float(np.sqrt(np.mean((y - x @ c) ** 2))),
+            "fitted": x @ c}
+
+
 def surface_rms(x_sim, eta_sim, x_ref, eta_ref):
     """RMS over x of the simulated free-surface elevation against a reference profile, both on
     their own x; compared where both exist (NaN gaps in the simulation are skipped)."""

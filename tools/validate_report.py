@@ -28,7 +28,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from mpsdem_csv import comments, read_csv  # noqa: E402
-from mpsdem_metrics import best_time_shift, curve_errors, first_crossing, fit_damped_cosine, fit_slide_model, local_maxima, mean_period, peak, richardson  # noqa: E402
+from mpsdem_metrics import best_time_shift, curve_errors, first_crossing, fit_damped_cosine, fit_slide_model, harmonic_heights, local_maxima, mean_period, peak, richardson  # noqa: E402
 from mpsdem_plot import free_surface_profile, nearest_frames, release_time  # noqa: E402
 from mpsdem_vtk import KIND_FLUID, KIND_WALL, read_vtp, series_files  # noqa: E402
 
@@ -671,7 +671,8 @@ def gradient_note(run):
 
 def wavemaker(run, out, x_gauge=1.0, window=(3.0, 5.0), depth=0.3, g=9.81):
     """Piston wavemaker (cases/piston_wavemaker), as PistonWavemaker.PaddleFollowsItsLawAndMakesTheWavesOfLinearTheory:
-    wave height at the gauge (crest - trough per period) against linear piston wavemaker theory."""
+    the first harmonic's height at the gauge (a least-squares fit over whole periods) against linear piston
+    wavemaker theory; the crest to trough per period reported beside it."""
     import tomllib
     with open(os.path.join(run.dir, "case.toml"), "rb") as f:
         motion = tomllib.load(f)["bodies"][0]["motion"]
@@ -693,10 +694,16 @@ def wavemaker(run, out, x_gauge=1.0, window=(3.0, 5.0), depth=0.3, g=9.81):
     for a in np.arange(window[0], window[1] - 0.5 * period, period):
         m = (t >= a) & (t < a + period)
         heights.append(eta[m].max() - eta[m].min())
-    ratio = float(np.mean(heights)) / expected
+    m = (t >= window[0]) & (t < window[1])
+    fit = harmonic_heights(t[m], eta[m], period)
+    ratio = fit["heights"][0] / expected
     target = tolerance("piston_wavemaker", "wave_height")
-    s.check(f"wave height at x = {x_gauge} m / theory", f"{ratio:.3f} ({np.mean(heights):.4f} m)",
+    s.check(f"first harmonic's height at x = {x_gauge} m / theory", f"{ratio:.3f} ({fit['heights'][0]:.4f} m)",
             f"1 +- {target:g}", abs(ratio - 1) <= target)
+    s.check("second and third harmonics / the first; residual of the fit",
+            f"{fit['heights'][1] / fit['heights'][0]:.3f}, {fit['heights'][2] / fit['heights'][0]:.3f}; "
+            f"{1e3 * fit['rms_residual']:.2f} mm", "", None)
+    s.check("crest to trough per period / theory", f"{float(np.mean(heights)) / expected:.3f}", "", None)
     b = run.csv("bodies/piston.csv")
     t_b, ramp = b["time"], motion.get("ramp", 0.0)
     rise = np.clip(t_b / ramp, 0.0, 1.0) if ramp > 0 else np.ones_like(t_b)  # through the ramp: 0 -> 1
@@ -706,6 +713,7 @@ def wavemaker(run, out, x_gauge=1.0, window=(3.0, 5.0), depth=0.3, g=9.81):
 
     def draw(ax):
         ax.plot(t, eta - depth, "k-", lw=0.8, label=f"mpsdem, x = {x_gauge} m")
+        ax.plot(t[m], fit["fitted"] - depth, "C3--", lw=1.0, label="fit: three harmonics")
         ax.axhspan(-expected / 2, expected / 2, color="C0", alpha=0.15, label="linear theory: +-H/2")
         ax.axvspan(*window, color="0.9", zorder=0)
         label_axes(ax, "t [s]", "surface elevation [m]")

@@ -6,7 +6,7 @@ import unittest
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
-from mpsdem_metrics import (best_time_shift, curve_errors, first_crossing, fit_damped_cosine, fit_slide_model, local_maxima, mean_period, peak, richardson, slide_model,  # noqa: E402
+from mpsdem_metrics import (best_time_shift, curve_errors, first_crossing, fit_damped_cosine, fit_slide_model, harmonic_heights, local_maxima, mean_period, peak, richardson, slide_model,  # noqa: E402
                             surface_rms)
 
 
@@ -70,6 +70,29 @@ class DampedCosine(unittest.TestCase):
     def test_rejects_too_few_samples(self):
         with self.assertRaises(ValueError):
             fit_damped_cosine([0, 0.1, 0.2], [1, 0, -1], 0.4)
+
+
+class HarmonicHeights(unittest.TestCase):
+    def test_recovers_each_harmonic(self):
+        t = np.arange(3.0, 5.0, 1e-3)
+        y = 0.3 + 0.025 * np.cos(2 * np.pi * t + 0.4) + 0.004 * np.sin(4 * np.pi * t) + 0.001 * np.cos(6 * np.pi * t)
+        f = harmonic_heights(t, y, 1.0)
+        for got, want in zip(f["heights"], [0.05, 0.008, 0.002]):
+            self.assertAlmostEqual(got, want, places=12)
+        self.assertAlmostEqual(f["mean"], 0.3, places=12)
+
+    def test_noise_raises_the_range_not_the_fit(self):
+        # noise a sixth of the amplitude: the crest-to-trough range is 20 % high, the fit within 1 %
+        t = np.arange(3.0, 5.0, 1e-3)
+        y = 0.025 * np.sin(2 * np.pi * t) + np.random.default_rng(3).normal(0, 0.004, len(t))
+        f = harmonic_heights(t, y, 1.0)
+        self.assertAlmostEqual(f["heights"][0], 0.05, delta=5e-4)
+        self.assertGreater(y.max() - y.min(), 1.2 * 0.05)
+        self.assertAlmostEqual(f["rms_residual"], 0.004, delta=2e-4)
+
+    def test_rejects_too_few_samples(self):
+        with self.assertRaises(ValueError):
+            harmonic_heights([0, 0.1, 0.2], [1, 0, -1], 1.0)
 
 
 class Events(unittest.TestCase):

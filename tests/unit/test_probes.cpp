@@ -1,4 +1,5 @@
-// The velocity probe, the wall-force probe's pair sum and the run-up probe, on particles placed by hand.
+// The velocity probe, the wall-force probe's pair sum, the run-up probe and the wave gauges, on particles
+// placed by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,6 +89,75 @@ TEST(RunUpProbe, HighestFluidNearTheWallsParticles) {
   ps.x[ps.fluid_begin] = Vec<2>(0.5, 0.5);
   ps.x[ps.fluid_begin + 1] = Vec<2>(0.5, 0.5);
   EXPECT_TRUE(std::isnan(beach.elevation(ps)));  // dry beach
+}
+
+// The weight's closed-form integral against the mean over a cell of the lattice sum it stands for.
+TEST(KernelIntegral, MeanOfTheLatticeSumOverSpace) {
+  const double l0 = 0.01;
+  const Kernel w{3.0 * l0};
+  double mean2 = 0.0, mean3 = 0.0;
+  const int samples = 8, reach = 4;
+  for (int a = 0; a < samples; ++a)
+    for (int b = 0; b < samples; ++b) {
+      const Vec<2> r2((a + 0.5) / samples * l0, (b + 0.5) / samples * l0);
+      for (int i = -reach; i <= reach; ++i)
+        for (int j = -reach; j <= reach; ++j) mean2 += w((Vec<2>(i * l0, j * l0) - r2).norm());
+      for (int c = 0; c < samples; ++c) {
+        const Vec<3> r3(r2.x(), r2.y(), (c + 0.5) / samples * l0);
+        for (int i = -reach; i <= reach; ++i)
+          for (int j = -reach; j <= reach; ++j)
+            for (int k = -reach; k <= reach; ++k) mean3 += w((Vec<3>(i * l0, j * l0, k * l0) - r3).norm());
+      }
+    }
+  mean2 /= samples * samples;
+  mean3 /= samples * samples * samples;
+  EXPECT_NEAR(mean2 / (w.integral<2>() / (l0 * l0)), 1.0, 2e-3);
+  EXPECT_NEAR(mean3 / (w.integral<3>() / (l0 * l0 * l0)), 1.0, 2e-3);
+}
+
+// Water on a square lattice filling 0 <= y <= H (particles at the cells' centres); the number-density
+// gauge finds the cells' top edge, at a column and between two, and does not jump when a particle
+// crosses the strip the highest-particle gauge looks into.
+TEST(WaveGauge, NumberDensitySurfaceOfALattice) {
+  const double l0 = 0.01, H = 0.2, radius = 3.0 * l0;
+  const double threshold = 0.5 * Kernel{radius}.integral<2>() / (l0 * l0);
+  ParticleSet<2> ps;
+  ps.fluid_begin = 0;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 20; ++j) ps.add(Vec<2>((i + 0.5) * l0, (j + 0.5) * l0), Kind::Fluid);
+  const double at_column = probe_surface_by_density(ps, Vec<2>(0.305, 0.0), radius, threshold);
+  const double between = probe_surface_by_density(ps, Vec<2>(0.30, 0.0), radius, threshold);
+  std::printf("lattice surface at a column %.6f, between %.6f (H = %.3f)\n", at_column, between, H);
+  EXPECT_NEAR(at_column, H, 0.05 * l0);
+  EXPECT_NEAR(between, H, 0.05 * l0);
+  // One top particle raised by half a spacing, then moved across the highest-particle gauge's edge
+  // (half_width l0 from the gauge at x = 0.305): that gauge jumps by the raise, this one barely moves.
+  const std::size_t top = 33 * 20 + 19;  // column i = 33 (x = 0.335), top row
+  ps.x[top] += Vec<2>(0.0, 0.5 * l0);
+  ps.x[top].x() = 0.305 + l0 * (1.0 - 1e-6);
+  const double inside = probe_surface_by_density(ps, Vec<2>(0.305, 0.0), radius, threshold);
+  const double highest_inside = probe_elevation(ps, Vec<2>(0.305, 0.0), l0);
+  ps.x[top].x() = 0.305 + l0 * (1.0 + 1e-6);
+  const double outside = probe_surface_by_density(ps, Vec<2>(0.305, 0.0), radius, threshold);
+  const double highest_outside = probe_elevation(ps, Vec<2>(0.305, 0.0), l0);
+  EXPECT_NEAR(highest_inside - highest_outside, 0.5 * l0, 1e-12);
+  EXPECT_LT(std::abs(inside - outside), 1e-4 * l0);
+  // A lone drop above the water does not count; no water at all reads NaN.
+  ps.add(Vec<2>(0.305, H + 0.05), Kind::Fluid);
+  EXPECT_NEAR(probe_surface_by_density(ps, Vec<2>(0.305, 0.0), radius, threshold), outside, 1e-9);
+  EXPECT_TRUE(std::isnan(probe_surface_by_density(ps, Vec<2>(2.0, 0.0), radius, threshold)));
+}
+
+TEST(WaveGauge, NumberDensitySurfaceOfACubicLattice) {
+  const double l0 = 0.01, H = 0.1, radius = 3.0 * l0;
+  const double threshold = 0.5 * Kernel{radius}.integral<3>() / (l0 * l0 * l0);
+  ParticleSet<3> ps;
+  ps.fluid_begin = 0;
+  for (int i = 0; i < 14; ++i)
+    for (int j = 0; j < 14; ++j)
+      for (int k = 0; k < 10; ++k) ps.add(Vec<3>((i + 0.5) * l0, (j + 0.5) * l0, (k + 0.5) * l0), Kind::Fluid);
+  EXPECT_NEAR(probe_surface_by_density(ps, Vec<3>(0.075, 0.075, 0.0), radius, threshold), H, 0.05 * l0);
+  EXPECT_NEAR(probe_surface_by_density(ps, Vec<3>(0.07, 0.07, 0.0), radius, threshold), H, 0.05 * l0);
 }
 
 }  // namespace

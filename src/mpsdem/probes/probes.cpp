@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -34,6 +35,45 @@ double probe_elevation(const ParticleSet<D>& ps, const Vec<D>& point, double hal
     if (h2 < half_width * half_width) top = std::max(top, ps.x[i][D - 1]);
   }
   return std::isfinite(top) ? top : std::numeric_limits<double>::quiet_NaN();
+}
+
+template <int D>
+double probe_surface_by_density(const ParticleSet<D>& ps, const Vec<D>& point, double radius, double threshold) {
+  const Kernel w{radius};
+  std::vector<Vec<D>> near;  // the fluid within `radius` of the line
+  double top = -std::numeric_limits<double>::infinity(), bottom = -top;
+  for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+    double h2 = 0.0;
+    for (int d = 0; d < D - 1; ++d) h2 += (ps.x[i][d] - point[d]) * (ps.x[i][d] - point[d]);
+    if (h2 >= radius * radius) continue;
+    near.push_back(ps.x[i]);
+    top = std::max(top, ps.x[i][D - 1]);
+    bottom = std::min(bottom, ps.x[i][D - 1]);
+  }
+  const auto field = [&](double height) {
+    Vec<D> r = point;
+    r[D - 1] = height;
+    double f = 0.0;
+    for (const Vec<D>& x : near) f += w((x - r).norm());
+    return f;
+  };
+  // Down from where the field is 0 in steps of radius / 32, then bisection between the last two.
+  const double step = radius / 32.0;
+  double above = top + radius;
+  const int steps = near.empty() ? 0 : static_cast<int>((top + radius - bottom) / step) + 1;
+  for (int k = 1; k <= steps; ++k) {
+    double below = top + radius - k * step;
+    if (field(below) < threshold) {
+      above = below;
+      continue;
+    }
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (above + below);
+      (field(mid) < threshold ? above : below) = mid;
+    }
+    return 0.5 * (above + below);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 template <int D>
@@ -157,6 +197,10 @@ std::string describe_probe(const Scene<D>& scene, const ProbeSpec<D>& s) {
       return fmt::format("pressure probe '{}' at ({}), kernel-weighted mean over fluid and wall particles within {} m",
                          s.name, fmt::join(s.position, ", "), s.radius);
     case T::WaveGauge:
+      if (s.surface_density > 0.0)
+        return fmt::format("wave gauge '{}' at horizontal ({}): the highest height where the fluid's number density "
+                           "(eq. 3's weight within {} m) is half its bulk mean ({:.4g})",
+                           s.name, fmt::join(s.position.head(D - 1), ", "), s.radius, s.surface_density);
       return fmt::format("wave gauge '{}' at horizontal ({}): top of the highest fluid particle (centre + {} m) "
                          "within {} m", s.name, fmt::join(s.position.head(D - 1), ", "), s.surface_offset, s.radius);
     case T::SurgeFront:
@@ -218,7 +262,10 @@ void ProbeSet<D>::sample(double time, const ParticleSet<D>& ps) {
     auto add_vec = [&](const Vec<D>& v) { row.assign(v.data(), v.data() + D); };
     switch (s.type) {
       case T::Pressure: row = {probe_pressure(ps, s.position, s.radius)}; break;
-      case T::WaveGauge: row = {probe_elevation(ps, s.position, s.radius) + s.surface_offset}; break;
+      case T::WaveGauge:
+        row = {s.surface_density > 0.0 ? probe_surface_by_density(ps, s.position, s.radius, s.surface_density)
+                                       : probe_elevation(ps, s.position, s.radius) + s.surface_offset};
+        break;
       case T::SurgeFront: row = {probe_front(ps, s.direction) + s.surface_offset}; break;
       case T::Velocity: add_vec(probe_velocity(ps, s.position, s.radius)); break;
       case T::WallForce: add_vec(walls_[k].force(ps)); break;
@@ -252,6 +299,8 @@ template double probe_pressure<2>(const ParticleSet<2>&, const Vec<2>&, double);
 template double probe_pressure<3>(const ParticleSet<3>&, const Vec<3>&, double);
 template double probe_elevation<2>(const ParticleSet<2>&, const Vec<2>&, double);
 template double probe_elevation<3>(const ParticleSet<3>&, const Vec<3>&, double);
+template double probe_surface_by_density<2>(const ParticleSet<2>&, const Vec<2>&, double, double);
+template double probe_surface_by_density<3>(const ParticleSet<3>&, const Vec<3>&, double, double);
 template double probe_front<2>(const ParticleSet<2>&, const Vec<2>&);
 template double probe_front<3>(const ParticleSet<3>&, const Vec<3>&);
 template Vec<2> probe_velocity<2>(const ParticleSet<2>&, const Vec<2>&, double);

@@ -24,6 +24,13 @@ double probe_pressure(const ParticleSet<D>& ps, const Vec<D>& point, double radi
 template <int D>
 double probe_elevation(const ParticleSet<D>& ps, const Vec<D>& point, double half_width);
 
+// The surface on the vertical line through `point` (its horizontal components): the highest height
+// at which sum_j w(|r - x_j|) over the fluid particles (eq. 3's weight at `radius`) reaches
+// `threshold`; NaN when it reaches it nowhere (dry). A continuous function of the particles'
+// positions, where the highest particle jumps as particles cross the gauge's strip.
+template <int D>
+double probe_surface_by_density(const ParticleSet<D>& ps, const Vec<D>& point, double radius, double threshold);
+
 // Largest projection of a fluid particle's position on `direction`.
 template <int D>
 double probe_front(const ParticleSet<D>& ps, const Vec<D>& direction);

@@ -128,6 +128,10 @@ struct ProbeSpec {
   Vec<D> direction = Vec<D>::Zero(); // surge front: the direction of travel
   double surface_offset = 0.0;       // wave gauge, surge front, run-up: half a spacing beyond the last
                                      // particle's centre, where its cell (its water) ends [m]
+  // Wave gauge with method = "number_density": the surface where the fluid's number-density field
+  // (eq. 3's weight at `radius`) falls to this value, half its mean in the bulk; 0: the highest
+  // particle's cell (method = "highest_particle").
+  double surface_density = 0.0;
 };
 
 struct TimeSpec {

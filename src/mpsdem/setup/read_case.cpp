@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <regex>
@@ -10,6 +11,7 @@
 
 #include "mpsdem/core/error.hpp"
 #include "mpsdem/geometry/polygon.hpp"
+#include "mpsdem/mps/kernel.hpp"
 #include "mpsdem/mps/pressure_solver.hpp"
 #include "mpsdem/setup/toml_reader.hpp"
 
@@ -422,8 +424,21 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
       const Vec<2> h = t.vec<2>("position");
       p.position = Vec<D>(h[0], h[1], 0.0);
     }
-    p.radius = t.positive("half_width", l0);
-    p.surface_offset = 0.5 * l0;
+    const std::string method = t.choice("method", {"highest_particle", "number_density"}, "highest_particle");
+    if (method == "highest_particle") {
+      if (t.has("radius")) t.fail("radius", "belongs to method = \"number_density\"; this gauge takes half_width");
+      p.radius = t.positive("half_width", l0);
+      p.surface_offset = 0.5 * l0;
+    } else {
+      if (t.has("half_width")) t.fail("half_width", "belongs to method = \"highest_particle\"; this gauge takes radius");
+      p.radius = t.positive("radius", 3.0 * l0);
+      p.surface_density = 0.5 * Kernel{p.radius}.integral<D>() / std::pow(l0, D);
+      // A lone particle's own weight, w(0), must stay below the threshold or spray reads as water.
+      const double smallest = l0 * std::pow(2.0 * Kernel{1.0}(0.0) / Kernel{1.0}.integral<D>(), 1.0 / D);
+      if (p.radius <= smallest)
+        t.fail("radius", fmt::format("must exceed {:.3g} m ({:.3g} l0): below it a lone particle's own weight reaches "
+                                     "half the bulk's number density and spray reads as water", smallest, smallest / l0));
+    }
   } else {
     p.type = ProbeSpec<D>::Type::SurgeFront;
     Vec<D> e = Vec<D>::Zero();
