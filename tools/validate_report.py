@@ -687,7 +687,11 @@ def wavemaker(run, out, x_gauge=1.0, window=(3.0, 5.0), depth=0.3, g=9.81):
                 f"A paddle with a prescribed sine motion (stroke {stroke:g} m, period {period:g} s) in {depth} m of "
                 f"water (kh = {kh:.3f}); the wave height at x = {x_gauge} m over {window[0]:g}-{window[1]:g} s against "
                 "linear wavemaker theory for a piston, H / S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh) (Dean & Dalrymple "
-                f"1991, sec. 6.3): H = {expected:.4f} m." + gradient_note(run))
+                f"1991, sec. 6.3): H = {expected:.4f} m, against the first harmonic's height, a least-squares fit "
+                "of a mean and three harmonics to the gauge's samples (the number-density gauge: docs/case-format.md, "
+                "\"Which wave gauge\"). One run's first harmonic scatters by about 0.03 of the theory's (1 sd) between "
+                "runs perturbed at round-off (13 runs 0.82-0.94; docs/validation.md, \"The gauge's noise and the first "
+                "harmonic\")." + gradient_note(run))
     gauge = run.csv(f"probes/gauge_x{x_gauge:.1f}".replace(".", "p") + ".csv")
     t, eta = gauge["time"], gauge["elevation_m"]
     heights = []

@@ -424,7 +424,7 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
       const Vec<2> h = t.vec<2>("position");
       p.position = Vec<D>(h[0], h[1], 0.0);
     }
-    const std::string method = t.choice("method", {"highest_particle", "number_density"}, "highest_particle");
+    const std::string method = t.choice("method", {"number_density", "highest_particle"}, "number_density");
     if (method == "highest_particle") {
       if (t.has("radius")) t.fail("radius", "belongs to method = \"number_density\"; this gauge takes half_width");
       p.radius = t.positive("half_width", l0);
