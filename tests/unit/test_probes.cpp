@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "mpsdem/probes/probes.hpp"
+#include "mpsdem/setup/read_case.hpp"
+#include "support/case_text.hpp"
 
 namespace mpsdem {
 namespace {
@@ -158,6 +160,41 @@ TEST(WaveGauge, NumberDensitySurfaceOfACubicLattice) {
       for (int k = 0; k < 10; ++k) ps.add(Vec<3>((i + 0.5) * l0, (j + 0.5) * l0, (k + 0.5) * l0), Kind::Fluid);
   EXPECT_NEAR(probe_surface_by_density(ps, Vec<3>(0.075, 0.075, 0.0), radius, threshold), H, 0.05 * l0);
   EXPECT_NEAR(probe_surface_by_density(ps, Vec<3>(0.07, 0.07, 0.0), radius, threshold), H, 0.05 * l0);
+}
+
+// A wave gauge reads the number density unless told otherwise; its threshold is half the bulk's
+// mean density at its radius (3 l0 by default); the highest-particle gauge keeps its half width.
+TEST(WaveGauge, NumberDensityByDefault) {
+  const double l0 = 0.02;
+  const std::string text = testing::case_head_2d(l0) + R"(
+[[walls]]
+name = "tank"
+points = [[0.0, 0.5], [0.0, 0.0], [0.4, 0.0], [0.4, 0.5]]
+[[fluid_regions]]
+min = [0.0, 0.0]
+max = [0.4, 0.2]
+[[probes]]
+type = "wave_gauge"
+x = 0.2
+[[probes]]
+type = "wave_gauge"
+method = "number_density"
+x = 0.2
+radius = 0.08
+[[probes]]
+type = "wave_gauge"
+method = "highest_particle"
+x = 0.2
+)";
+  const auto spec = read_case<2>(toml::parse(text));
+  ASSERT_EQ(spec.probes.size(), 3u);
+  EXPECT_DOUBLE_EQ(spec.probes[0].radius, 3.0 * l0);
+  EXPECT_NEAR(spec.probes[0].surface_density, 0.5 * Kernel{3.0 * l0}.integral<2>() / (l0 * l0), 1e-12);
+  EXPECT_DOUBLE_EQ(spec.probes[0].surface_offset, 0.0);
+  EXPECT_NEAR(spec.probes[1].surface_density, 0.5 * Kernel{0.08}.integral<2>() / (l0 * l0), 1e-12);
+  EXPECT_DOUBLE_EQ(spec.probes[2].surface_density, 0.0);
+  EXPECT_DOUBLE_EQ(spec.probes[2].radius, l0);
+  EXPECT_DOUBLE_EQ(spec.probes[2].surface_offset, 0.5 * l0);
 }
 
 }  // namespace
