@@ -1,5 +1,6 @@
 #include "mpsdem/mps/lattice_constants.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mpsdem/core/vec.hpp"
@@ -12,22 +13,28 @@ HexagonalSpacing hexagonal_spacing(double l0) {
   return {along, along * std::sqrt(3.0) / 2.0};
 }
 
+double fcc_step(double l0) { return l0 * std::cbrt(4.0) / 2.0; }
+
 template <int D>
-LatticeConstants lattice_constants(double l0, double re, bool hexagonal) {
+LatticeConstants lattice_constants(double l0, double re, FluidArrangement arrangement) {
   const Kernel w{re};
-  const int m = static_cast<int>(std::ceil(re / l0)) + 1;
+  const bool hexagonal = arrangement == FluidArrangement::Hexagonal;
+  const bool fcc = arrangement == FluidArrangement::Fcc;
+  const double step = fcc ? fcc_step(l0) : l0;
+  const int m = static_cast<int>(std::ceil(re / std::min(l0, step))) + 1;
   double sum_w = 0.0, sum_wr2 = 0.0;
   Vec<D> f_half = Vec<D>::Zero();
   const HexagonalSpacing hex = hexagonal_spacing(l0);
   IVec<D> k = IVec<D>::Constant(-m);
   while (true) {
-    Vec<D> r = k.template cast<double>() * l0;
+    Vec<D> r = k.template cast<double>() * step;
     if (hexagonal) {  // column k[0] of row k[D-1], odd rows offset by half a spacing
       r[0] = hex.along * (k[0] + 0.5 * (std::abs(k[D - 1]) % 2));
       r[D - 1] = hex.between * k[D - 1];
     }
     const double d = r.norm();
-    if (d > 0.0 && d < re) {
+    const bool node = !fcc || k.sum() % 2 == 0;
+    if (node && d > 0.0 && d < re) {
       const double wi = w(d);
       sum_w += wi;
       sum_wr2 += wi * d * d;
@@ -48,7 +55,7 @@ LatticeConstants lattice_constants(double l0, double re, bool hexagonal) {
   return c;
 }
 
-template LatticeConstants lattice_constants<2>(double, double, bool);
-template LatticeConstants lattice_constants<3>(double, double, bool);
+template LatticeConstants lattice_constants<2>(double, double, FluidArrangement);
+template LatticeConstants lattice_constants<3>(double, double, FluidArrangement);
 
 }  // namespace mpsdem

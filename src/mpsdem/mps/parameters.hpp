@@ -32,13 +32,6 @@ inline const char* gradient_correction_name(GradientCorrection c) {
   }
 }
 
-// The lattice the fluid starts on. Under pressure the square lattice buckles in shear and re-packs
-// in the first tenths of a second; the hexagonal one (2D) is stable (docs/theory.md).
-enum class FluidArrangement {
-  Square,    // the paper's (default)
-  Hexagonal  // 2D: rows offset by half a spacing, l0^2 per particle; n0 and lambda from it
-};
-
 template <int D>
 struct MpsParameters {
   double spacing = 0.0;            // l0 [m]
@@ -99,9 +92,8 @@ struct MpsParameters {
   void finalize() {
     w_density = Kernel{re_density * spacing};
     w_laplacian = Kernel{re_laplacian * spacing};
-    const bool hexagonal = arrangement == FluidArrangement::Hexagonal;
-    density_constants = lattice_constants<D>(spacing, w_density.re, hexagonal);
-    laplacian_constants = lattice_constants<D>(spacing, w_laplacian.re, hexagonal);
+    density_constants = lattice_constants<D>(spacing, w_density.re, arrangement);
+    laplacian_constants = lattice_constants<D>(spacing, w_laplacian.re, arrangement);
   }
   double n0() const { return density_constants.n0; }
   // Solids closer than this are in a contact film (mps/contact_film.hpp).

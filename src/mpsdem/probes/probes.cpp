@@ -194,20 +194,20 @@ std::string describe_probe(const Scene<D>& scene, const ProbeSpec<D>& s) {
       s.in_box ? fmt::format(" inside [({}), ({})]", fmt::join(s.box_min, ", "), fmt::join(s.box_max, ", ")) : "";
   switch (s.type) {
     case T::Pressure:
-      return fmt::format("pressure probe '{}' at ({}), kernel-weighted mean over fluid and wall particles within {} m",
+      return fmt::format("pressure probe '{}' at ({}), kernel-weighted mean over fluid and wall particles within {:g} m",
                          s.name, fmt::join(s.position, ", "), s.radius);
     case T::WaveGauge:
       if (s.surface_density > 0.0)
         return fmt::format("wave gauge '{}' at horizontal ({}): the highest height where the fluid's number density "
-                           "(eq. 3's weight within {} m) is half its bulk mean ({:.4g})",
+                           "(eq. 3's weight within {:g} m) is half its bulk mean ({:.4g})",
                            s.name, fmt::join(s.position.head(D - 1), ", "), s.radius, s.surface_density);
-      return fmt::format("wave gauge '{}' at horizontal ({}): top of the highest fluid particle (centre + {} m) "
-                         "within {} m", s.name, fmt::join(s.position.head(D - 1), ", "), s.surface_offset, s.radius);
+      return fmt::format("wave gauge '{}' at horizontal ({}): top of the highest fluid particle (centre + {:g} m) "
+                         "within {:g} m", s.name, fmt::join(s.position.head(D - 1), ", "), s.surface_offset, s.radius);
     case T::SurgeFront:
       return fmt::format("surge front '{}': largest fluid position along ({}), plus half a spacing (the particle's "
                          "cell)", s.name, fmt::join(s.direction, ", "));
     case T::Velocity:
-      return fmt::format("velocity probe '{}' at ({}), kernel-weighted mean over fluid particles within {} m (nan "
+      return fmt::format("velocity probe '{}' at ({}), kernel-weighted mean over fluid particles within {:g} m (nan "
                          "when dry)", s.name, fmt::join(s.position, ", "), s.radius);
     case T::WallForce:
       return fmt::format("wall force '{}': the fluid's pressure force on {} particles (wall and dummy) of wall '{}'{}: "
@@ -217,7 +217,7 @@ std::string describe_probe(const Scene<D>& scene, const ProbeSpec<D>& s) {
                          scene.spec.walls[s.wall].name, in_box);
     case T::RunUp:
       return fmt::format("run-up '{}' on {} particles of wall '{}'{}: top of the highest fluid particle (centre + {} "
-                         "m) within {} m of them (nan when none)",
+                         "m) within {:g} m of them (nan when none)",
                          s.name, wall_particles(scene, s.wall, s.in_box ? &box : nullptr).size(),
                          scene.spec.walls[s.wall].name, in_box, s.surface_offset, s.radius);
   }

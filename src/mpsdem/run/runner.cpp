@@ -339,7 +339,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
               {"expansion_weight", m.expansion_weight},
               {"gradient_correction", gradient_correction_name(m.gradient_correction)},
               {"wall_pairs", m.normal_wall_pairs ? "normal" : "offset"},
-              {"initial_arrangement", m.arrangement == FluidArrangement::Hexagonal ? "hexagonal" : "square"},
+              {"initial_arrangement", arrangement_name(m.arrangement)},
               {"surface_pressure", m.surface_pressure_hydrostatic ? "hydrostatic" : "zero"}};
   j["solver"] = {{"name", m.pressure_solver}, {"tolerance", m.solver_tolerance},
                  {"amg_reuse", m.amg_reuse},

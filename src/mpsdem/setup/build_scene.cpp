@@ -141,25 +141,28 @@ std::vector<std::pair<Vec<D>, Vec<D>>> hexagonal_fluid_nodes(const CaseSpec<D>& 
   return out;
 }
 
-// Lattice nodes origin + l0 k inside the regions, without duplicates where regions overlap.
+// Lattice nodes origin + step k inside the regions, without duplicates where regions overlap: the
+// square (cubic) lattice, step l0, or the face-centred cubic one, step fcc_step(l0) and only the
+// nodes whose index sum is even.
 template <int D>
 std::vector<std::pair<Vec<D>, Vec<D>>> fluid_nodes(const CaseSpec<D>& spec) {
   if (spec.mps.arrangement == FluidArrangement::Hexagonal) return hexagonal_fluid_nodes(spec);
-  const double l0 = spec.mps.spacing;
-  const double tol = 1e-6 * l0;
+  const bool fcc = spec.mps.arrangement == FluidArrangement::Fcc;
+  const double step = fcc ? fcc_step(spec.mps.spacing) : spec.mps.spacing;
+  const double tol = 1e-6 * step;
   std::set<std::array<long, D>> seen;
   std::vector<std::pair<Vec<D>, Vec<D>>> out;  // position, initial velocity
   for (const auto& r : spec.fluid_regions) {
     IVec<D> lo, hi;
     for (int d = 0; d < D; ++d) {
-      lo[d] = static_cast<int>(std::ceil((r.min[d] - spec.lattice_origin[d]) / l0 - 1e-6));
-      hi[d] = static_cast<int>(std::floor((r.max[d] - spec.lattice_origin[d]) / l0 + 1e-6));
+      lo[d] = static_cast<int>(std::ceil((r.min[d] - spec.lattice_origin[d]) / step - 1e-6));
+      hi[d] = static_cast<int>(std::floor((r.max[d] - spec.lattice_origin[d]) / step + 1e-6));
     }
     IVec<D> k = lo;
     if ((hi.array() < lo.array()).any()) continue;
     while (true) {
-      const Vec<D> p = spec.lattice_origin + l0 * k.template cast<double>();
-      if (region_contains(r, p, tol)) {
+      const Vec<D> p = spec.lattice_origin + step * k.template cast<double>();
+      if ((!fcc || k.sum() % 2 == 0) && region_contains(r, p, tol)) {
         std::array<long, D> key;
         for (int d = 0; d < D; ++d) key[d] = k[d];
         if (seen.insert(key).second) out.push_back({p, r.velocity});

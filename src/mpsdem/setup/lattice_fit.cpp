@@ -134,13 +134,15 @@ std::vector<std::string> lattice_fit_warnings(const Scene<D>& scene) {
       to = std::max(to, ps.x[i][along]);
     }
     if (!std::isfinite(nearest) || to - from < 4.0 * l0 || std::abs(nearest - 0.5 * l0) <= 0.05 * l0) continue;
+    // A close-packed lattice's layers repeat at another step than l0: only the anchor fits it.
+    const bool square = scene.spec.mps.arrangement == FluidArrangement::Square;
     out.push_back(fmt::format(
         "{}: the fluid's nearest particles lie {:.3g} l0 from its face at {} = {:g} m (0.5 l0 when the "
-        "lattice fits): the water {} when the run starts; make the distance between faces a whole number of "
-        "spacings, or put numerics.lattice_anchor on this face",
+        "lattice fits): the water {} when the run starts; {}put numerics.lattice_anchor on this face",
         f.solid, nearest / l0, axes[f.axis], f.at,
         nearest > 0.5 * l0 ? fmt::format("leaves a {:.2g} l0 gap there and slumps into it", nearest / l0 - 0.5)
-                           : "is packed against it"));
+                           : "is packed against it",
+        square ? "make the distance between faces a whole number of spacings, or " : ""));
   }
   return out;
 }

@@ -160,11 +160,15 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
     t.fail("wall_pairs", fmt::format("\"normal\" needs gradient_correction = \"moment_matrix_pairs\" (its moment "
                                      "matrix restores the support the projected pairs leave out; got \"{}\")", correction));
   }
-  m.arrangement = t.choice("initial_arrangement", {"square", "hexagonal"}, "square") == "hexagonal"
-                      ? FluidArrangement::Hexagonal
-                      : FluidArrangement::Square;
+  const std::string arrangement = t.choice("initial_arrangement", {"square", "hexagonal", "fcc"}, "square");
+  m.arrangement = arrangement == "hexagonal" ? FluidArrangement::Hexagonal
+                  : arrangement == "fcc"     ? FluidArrangement::Fcc
+                                             : FluidArrangement::Square;
   if (D == 3 && m.arrangement == FluidArrangement::Hexagonal) {
-    t.fail("initial_arrangement", "\"hexagonal\" is implemented in 2D only");
+    t.fail("initial_arrangement", "\"hexagonal\" is the 2D close packing; in 3D use \"fcc\"");
+  }
+  if (D == 2 && m.arrangement == FluidArrangement::Fcc) {
+    t.fail("initial_arrangement", "\"fcc\" is the 3D close packing; in 2D use \"hexagonal\"");
   }
   m.laplacian_weight = t.number("laplacian_weight", 1.0);
   if (!(m.laplacian_weight >= 0.0)) t.fail("laplacian_weight", fmt::format("must be >= 0 (got {})", m.laplacian_weight));

@@ -1,0 +1,113 @@
+// The close-packed starts (numerics.initial_arrangement = "hexagonal" in 2D, "fcc" in 3D): the water
+// filled on the close-packed lattice of l0^D per particle, and n0 measured on that lattice, so that
+// an interior particle starts exactly at n0.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "mpsdem/mps/kernel.hpp"
+#include "mpsdem/mps/lattice_constants.hpp"
+#include "mpsdem/setup/read_case.hpp"
+#include "mpsdem/setup/scene.hpp"
+#include "support/case_text.hpp"
+
+namespace mpsdem {
+namespace {
+
+TEST(HexagonalStart, NumberDensityOfTheLattice) {
+  // Within 2.1 l0: six neighbours at a = sqrt(2 / sqrt 3) l0 and six at sqrt(3) a (2 a = 2.149 l0
+  // lies outside); eq. 3's W = re / (0.85 r + 0.15 re) - 1.
+  const double l0 = 0.01, re = 2.1 * l0;
+  const double a = std::sqrt(2.0 / std::sqrt(3.0)) * l0;
+  auto w = [&](double r) { return re / (0.85 * r + 0.15 * re) - 1.0; };
+  const double expected = 6.0 * w(a) + 6.0 * w(std::sqrt(3.0) * a);
+  EXPECT_NEAR(lattice_constants<2>(l0, re, FluidArrangement::Hexagonal).n0, expected, 1e-12);
+  EXPECT_NEAR(hexagonal_spacing(l0).along * hexagonal_spacing(l0).between, l0 * l0, 1e-18);
+}
+
+TEST(HexagonalStart, TheWaterStartsAtItsNumberDensity) {
+  const std::string text = testing::case_head_2d(0.01, "initial_arrangement = \"hexagonal\"") + R"(
+[[walls]]
+name = "tank"
+points = [[0.0, 0.5], [0.0, 0.0], [0.4, 0.0], [0.4, 0.5]]
+[[fluid_regions]]
+min = [0.0, 0.0]
+max = [0.4, 0.3]
+)";
+  const Scene<2> scene = build_scene(read_case<2>(toml::parse(text)));
+  const auto& ps = scene.particles;
+  const double l0 = 0.01;
+  const Kernel w{2.1 * l0};
+  // The particle nearest the middle of the water: six neighbours at the lattice spacing, and n0.
+  std::size_t mid = ps.fluid_begin;
+  for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+    if ((ps.x[i] - Vec<2>(0.2, 0.15)).norm() < (ps.x[mid] - Vec<2>(0.2, 0.15)).norm()) mid = i;
+  }
+  double n = 0.0, nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < ps.size(); ++j) {
+    if (j == mid) continue;
+    const double r = (ps.x[j] - ps.x[mid]).norm();
+    n += w(r);
+    nearest = std::min(nearest, r);
+  }
+  EXPECT_NEAR(nearest, hexagonal_spacing(l0).along, 1e-12);
+  EXPECT_NEAR(n, scene.spec.mps.n0(), 1e-9);
+  // l0^2 per particle: the count within a row's share of the region's area (0.12 m^2 = 1200 l0^2).
+  const double fluid = static_cast<double>(ps.size() - ps.fluid_begin);
+  EXPECT_NEAR(fluid, 1200.0, 0.03 * 1200.0);
+}
+
+TEST(FccStart, NumberDensityOfTheLattice) {
+  // Around a node of the face-centred cubic lattice with l0^3 per particle (cube side
+  // a = 4^(1/3) l0): shells at a / sqrt 2 (12 nodes, 1.12 l0), a (6, 1.59 l0), a sqrt(3/2) (24,
+  // 1.94 l0) within 2.1 l0; a sqrt 2 (12, 2.24 l0) and a sqrt(5/2) (24, 2.51 l0) outside.
+  const double l0 = 0.01, re = 2.1 * l0;
+  const double a = std::cbrt(4.0) * l0;
+  auto w = [&](double r) { return r < re ? re / (0.85 * r + 0.15 * re) - 1.0 : 0.0; };
+  const double expected = 12.0 * w(a / std::sqrt(2.0)) + 6.0 * w(a) + 24.0 * w(a * std::sqrt(1.5)) +
+                          12.0 * w(a * std::sqrt(2.0)) + 24.0 * w(a * std::sqrt(2.5));
+  EXPECT_NEAR(lattice_constants<3>(l0, re, FluidArrangement::Fcc).n0, expected, 1e-12);
+  EXPECT_NEAR(2.0 * fcc_step(l0), a, 1e-15);
+}
+
+TEST(FccStart, TheWaterStartsAtItsNumberDensity) {
+  const std::string text = testing::case_head_3d(0.02, "initial_arrangement = \"fcc\"") + R"(
+[[walls]]
+name = "tank"
+type = "box_tank"
+min = [0.0, 0.0, 0.0]
+max = [0.4, 0.4, 0.4]
+[[fluid_regions]]
+min = [0.0, 0.0, 0.0]
+max = [0.4, 0.4, 0.3]
+)";
+  const Scene<3> scene = build_scene(read_case<3>(toml::parse(text)));
+  const auto& ps = scene.particles;
+  const double l0 = 0.02;
+  const Kernel w{2.1 * l0};
+  const Vec<3> middle(0.2, 0.2, 0.15);
+  std::size_t mid = ps.fluid_begin;
+  for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
+    if ((ps.x[i] - middle).norm() < (ps.x[mid] - middle).norm()) mid = i;
+  }
+  double n = 0.0, nearest = std::numeric_limits<double>::infinity();
+  int twelve = 0;
+  for (std::size_t j = 0; j < ps.size(); ++j) {
+    if (j == mid) continue;
+    const double r = (ps.x[j] - ps.x[mid]).norm();
+    n += w(r);
+    nearest = std::min(nearest, r);
+    if (std::abs(r - std::sqrt(2.0) * fcc_step(l0)) < 1e-9) ++twelve;
+  }
+  EXPECT_NEAR(nearest, std::sqrt(2.0) * fcc_step(l0), 1e-12);
+  EXPECT_EQ(twelve, 12);
+  EXPECT_NEAR(n, scene.spec.mps.n0(), 1e-9);
+  // l0^3 per particle: 0.048 m^3 is 6000 l0^3; the lattice's layers meet the walls at uneven gaps.
+  const double fluid = static_cast<double>(ps.size() - ps.fluid_begin);
+  EXPECT_NEAR(fluid, 6000.0, 0.05 * 6000.0);
+}
+
+}  // namespace
+}  // namespace mpsdem
