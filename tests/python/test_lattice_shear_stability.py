@@ -1,11 +1,12 @@
 """Unit tests of tools/lattice_shear_stability.py: the square lattice's buckling against its
-closed form, and the hexagonal lattice's stability."""
+closed form, and the hexagonal lattice's stability; in 3D the cubic lattice's buckling and the
+face-centred cubic lattice's stability at re = 2.1 l0."""
 import os
 import sys
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
-from lattice_shear_stability import growth  # noqa: E402
+from lattice_shear_stability import growth, zone_scan  # noqa: E402
 
 COLUMNS = "alternate columns sliding along y"
 
@@ -31,6 +32,16 @@ class LatticeShearStability(unittest.TestCase):
                 self.assertGreater(s2, 0.0, f"square, re = {re}: {mode}")
             for mode, s2 in growth("hexagonal", re).items():
                 self.assertLess(s2, 1e-9, f"hexagonal, re = {re}: {mode}")
+
+    def test_3d_cubic_lattice_buckles_and_the_fcc_does_not_at_the_density_radius(self):
+        # The cubic lattice's two-plane checkerboard (q = (0, pi, pi) / l0) slides along x at
+        # sigma^2 = +1.10; over the fcc lattice's zone the largest is negative (it tends to 0 at
+        # long waves: -0.037 on this grid, -0.009 on 24^3). Not at every radius: 2.4 l0 +0.10.
+        s2, q, mode = zone_scan("cubic", 2.1)
+        self.assertAlmostEqual(s2, 1.1011, places=3)
+        self.assertAlmostEqual(max(abs(mode)), 1.0, places=6)  # along a cube axis
+        self.assertLess(zone_scan("fcc", 2.1)[0], 0.0)
+        self.assertGreater(zone_scan("fcc", 2.4)[0], 0.05)
 
 
 if __name__ == "__main__":
