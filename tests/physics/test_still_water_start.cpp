@@ -24,16 +24,9 @@ struct StillWater {
 StillWater run_still_tank(const std::string& arrangement) {
   // 1.0 x 0.5 m, 0.4 m deep at l0 = 0.05 m (8 layers; 1,600 particles on the cubic lattice), no
   // settling: what the start itself leaves.
-  std::string text = testing::case_head_3d(0.05, "re_laplacian = 3.1\ninitial_arrangement = \"" + arrangement + "\"") + R"(
-[[walls]]
-name = "tank"
-type = "box_tank"
-min = [0.0, 0.0, 0.0]
-max = [1.0, 0.5, 0.6]
-[[fluid_regions]]
-min = [0.0, 0.0, 0.0]
-max = [1.0, 0.5, 0.4]
-)";
+  const std::string text =
+      testing::case_head_3d(0.05, "re_laplacian = 3.1\ninitial_arrangement = \"" + arrangement + "\"") +
+      testing::box_tank_3d("[1.0, 0.5, 0.6]", "[1.0, 0.5, 0.4]");
   toml::table root = toml::parse(text);
   apply_overrides(root, {"time.end=0.6"});  // dt 1e-3 s
   Simulation<3> sim(build_scene(read_case<3>(root)));

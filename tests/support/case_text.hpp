@@ -35,4 +35,19 @@ inline std::string case_head_3d(double spacing, const std::string& numerics_extr
   return case_head(3, spacing, numerics_extra, "[0.0, 0.0, -9.81]");
 }
 
+// A 3D box tank from the origin to `tank_max`, water from the origin to `water_max` (TOML arrays,
+// e.g. "[0.4, 0.4, 0.4]"; an empty `water_max`: no water).
+inline std::string box_tank_3d(const std::string& tank_max, const std::string& water_max = "") {
+  std::string text = "\n[[walls]]\nname = \"tank\"\ntype = \"box_tank\"\nmin = [0.0, 0.0, 0.0]\nmax = " + tank_max + "\n";
+  if (!water_max.empty()) text += "[[fluid_regions]]\nmin = [0.0, 0.0, 0.0]\nmax = " + water_max + "\n";
+  return text;
+}
+
+// A 2D open tank [0, width] x [0, height], water from the floor to `depth`.
+inline std::string open_tank_2d(double width, double height, double depth) {
+  const std::string w = std::to_string(width), h = std::to_string(height);
+  return "\n[[walls]]\nname = \"tank\"\npoints = [[0.0, " + h + "], [0.0, 0.0], [" + w + ", 0.0], [" + w + ", " + h +
+         "]]\n[[fluid_regions]]\nmin = [0.0, 0.0]\nmax = [" + w + ", " + std::to_string(depth) + "]\n";
+}
+
 }  // namespace mpsdem::testing

@@ -30,11 +30,7 @@ TEST(PolygonMass, SecondMomentsOfARectangleAndATriangle) {
 }
 
 Scene<3> scene_of(const std::string& body) {
-  const std::string text = testing::case_head_3d(0.01) + R"(
-[[walls]]
-type = "box_tank"
-min = [0.0, 0.0, 0.0]
-max = [0.4, 0.3, 0.3]
+  const std::string text = testing::case_head_3d(0.01) + testing::box_tank_3d("[0.4, 0.3, 0.3]") + R"(
 [[bodies]]
 density = 1500.0
 )" + body;

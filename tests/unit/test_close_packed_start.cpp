@@ -28,14 +28,8 @@ TEST(HexagonalStart, NumberDensityOfTheLattice) {
 }
 
 TEST(HexagonalStart, TheWaterStartsAtItsNumberDensity) {
-  const std::string text = testing::case_head_2d(0.01, "initial_arrangement = \"hexagonal\"") + R"(
-[[walls]]
-name = "tank"
-points = [[0.0, 0.5], [0.0, 0.0], [0.4, 0.0], [0.4, 0.5]]
-[[fluid_regions]]
-min = [0.0, 0.0]
-max = [0.4, 0.3]
-)";
+  const std::string text = testing::case_head_2d(0.01, "initial_arrangement = \"hexagonal\"") +
+                           testing::open_tank_2d(0.4, 0.5, 0.3);
   const Scene<2> scene = build_scene(read_case<2>(toml::parse(text)));
   const auto& ps = scene.particles;
   const double l0 = 0.01;
@@ -73,16 +67,8 @@ TEST(FccStart, NumberDensityOfTheLattice) {
 }
 
 TEST(FccStart, TheWaterStartsAtItsNumberDensity) {
-  const std::string text = testing::case_head_3d(0.02, "initial_arrangement = \"fcc\"") + R"(
-[[walls]]
-name = "tank"
-type = "box_tank"
-min = [0.0, 0.0, 0.0]
-max = [0.4, 0.4, 0.4]
-[[fluid_regions]]
-min = [0.0, 0.0, 0.0]
-max = [0.4, 0.4, 0.3]
-)";
+  const std::string text = testing::case_head_3d(0.02, "initial_arrangement = \"fcc\"") +
+                           testing::box_tank_3d("[0.4, 0.4, 0.4]", "[0.4, 0.4, 0.3]");
   const Scene<3> scene = build_scene(read_case<3>(toml::parse(text)));
   const auto& ps = scene.particles;
   const double l0 = 0.02;

@@ -99,14 +99,7 @@ TEST(Mound, HalfKeepsOnlyItsSideAndLeavesTheCutFaceOpen) {
 
 // A mound as a body of a case: turned onto a 15 degree plane about its base's centre, under water.
 TEST(MoundBody, PlacedTurnedAndCutOutOfTheWater) {
-  const std::string text = testing::case_head_3d(0.02) + R"(
-[[walls]]
-type = "box_tank"
-min = [0.0, 0.0, 0.0]
-max = [0.8, 0.8, 0.4]
-[[fluid_regions]]
-min = [0.0, 0.0, 0.0]
-max = [0.8, 0.8, 0.3]
+  const std::string text = testing::case_head_3d(0.02) + testing::box_tank_3d("[0.8, 0.8, 0.4]", "[0.8, 0.8, 0.3]") + R"(
 [[bodies]]
 shape = "mound"
 base_centre = [0.4, 0.4, 0.1]

@@ -166,13 +166,7 @@ TEST(WaveGauge, NumberDensitySurfaceOfACubicLattice) {
 // mean density at its radius (3 l0 by default); the highest-particle gauge keeps its half width.
 TEST(WaveGauge, NumberDensityByDefault) {
   const double l0 = 0.02;
-  const std::string text = testing::case_head_2d(l0) + R"(
-[[walls]]
-name = "tank"
-points = [[0.0, 0.5], [0.0, 0.0], [0.4, 0.0], [0.4, 0.5]]
-[[fluid_regions]]
-min = [0.0, 0.0]
-max = [0.4, 0.2]
+  const std::string text = testing::case_head_2d(l0) + testing::open_tank_2d(0.4, 0.5, 0.2) + R"(
 [[probes]]
 type = "wave_gauge"
 x = 0.2
