@@ -36,6 +36,13 @@ void print_summary(const Scene<D>& scene) {
   fmt::print("particles   {} fluid, {} wall, {} dummy ({} dummy layers), {} in all\n", n.fluid, n.wall,
              n.dummy, scene.dummy_layers, n.total());
   fmt::print("spacing     l0 = {} m\n", m.spacing);
+  if (m.arrangement == FluidArrangement::Fcc) {
+    const Vec<D> steps = m.fcc_steps.isZero() ? Vec<D>::Constant(fcc_step(m.spacing)) : m.fcc_steps;
+    fmt::print("lattice     fcc, grid steps ({:.4f}) l0 (undistorted {:.4f}){}\n", fmt::join(steps / m.spacing, ", "),
+               fcc_step(m.spacing) / m.spacing, c.lattice_origin_given ? "" : ", fitted to the water's extent");
+  } else if (m.arrangement == FluidArrangement::Hexagonal) {
+    fmt::print("lattice     hexagonal\n");
+  }
   fmt::print("kernel      re = {} l0 (density, gradient): n0 = {:.6g}, |F0| = {:.4g}\n", m.re_density,
              m.density_constants.n0, m.density_constants.f0);
   fmt::print("            re = {} l0 (Laplacian): n0 = {:.6g}, lambda = {:.6g} m^2 ({:.4g} l0^2)\n",

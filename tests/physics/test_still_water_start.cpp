@@ -52,11 +52,12 @@ TEST(StillWaterStart, TheFaceCentredCubicStartStaysQuieterThanTheCubic) {
               cubic.mean_speed, fcc.mean_speed, fcc.mean_speed / cubic.mean_speed);
   EXPECT_EQ(cubic.fluid_end, cubic.fluid_start);
   EXPECT_EQ(fcc.fluid_end, fcc.fluid_start);
-  // Measured (2026-12-24): 0.132 m/s against 0.047 m/s (0.36). The cubic start's motion is its
-  // buckling (it grows from 9 mm/s at 0.1 s); the fcc start's is what its gaps at the square
-  // walls leave (largest at 0.1 s, decaying).
+  // Measured (2026-12-24): 0.132 m/s against 0.0285 m/s (0.22; 0.047 before the fcc fill was
+  // fitted to the box, when its layers left gaps at the far walls). The cubic start's motion is
+  // its buckling (it grows from 9 mm/s at 0.1 s); the fcc start's is the square walls' and the
+  // surface's first adjustment, largest at the start and decaying.
   EXPECT_GT(cubic.mean_speed, 0.08);
-  EXPECT_LT(fcc.mean_speed, 0.5 * cubic.mean_speed);
+  EXPECT_LT(fcc.mean_speed, 0.35 * cubic.mean_speed);
 }
 
 }  // namespace

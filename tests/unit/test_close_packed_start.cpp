@@ -66,33 +66,50 @@ TEST(FccStart, NumberDensityOfTheLattice) {
   EXPECT_NEAR(2.0 * fcc_step(l0), a, 1e-15);
 }
 
-TEST(FccStart, TheWaterStartsAtItsNumberDensity) {
+// The fill fitted to the water's box: cells of the grid stretched to a whole number along each
+// axis (0.4 m: 25 cells of 0.8 l0 where the undistorted step is 0.794 l0; 0.3 m: 19 of 0.789 l0),
+// the nodes at their centres, n0 taken on that lattice.
+TEST(FccStart, TheWaterStartsAtItsNumberDensityAndFillsItsBox) {
   const std::string text = testing::case_head_3d(0.02, "initial_arrangement = \"fcc\"") +
                            testing::box_tank_3d("[0.4, 0.4, 0.4]", "[0.4, 0.4, 0.3]");
   const Scene<3> scene = build_scene(read_case<3>(toml::parse(text)));
   const auto& ps = scene.particles;
   const double l0 = 0.02;
+  const Vec<3> steps = scene.spec.mps.fcc_steps;
+  EXPECT_NEAR(steps[0], 0.4 / 25.0, 1e-15);
+  EXPECT_NEAR(steps[1], 0.4 / 25.0, 1e-15);
+  EXPECT_NEAR(steps[2], 0.3 / 19.0, 1e-15);
   const Kernel w{2.1 * l0};
   const Vec<3> middle(0.2, 0.2, 0.15);
   std::size_t mid = ps.fluid_begin;
+  double lowest = std::numeric_limits<double>::infinity(), nearest_wall_x = lowest;
   for (std::size_t i = ps.fluid_begin; i < ps.size(); ++i) {
     if ((ps.x[i] - middle).norm() < (ps.x[mid] - middle).norm()) mid = i;
+    lowest = std::min(lowest, ps.x[i][2]);
+    nearest_wall_x = std::min(nearest_wall_x, 0.4 - ps.x[i][0]);
   }
-  double n = 0.0, nearest = std::numeric_limits<double>::infinity();
-  int twelve = 0;
+  double n = 0.0;
   for (std::size_t j = 0; j < ps.size(); ++j) {
-    if (j == mid) continue;
-    const double r = (ps.x[j] - ps.x[mid]).norm();
-    n += w(r);
-    nearest = std::min(nearest, r);
-    if (std::abs(r - std::sqrt(2.0) * fcc_step(l0)) < 1e-9) ++twelve;
+    if (j != mid) n += w((ps.x[j] - ps.x[mid]).norm());
   }
-  EXPECT_NEAR(nearest, std::sqrt(2.0) * fcc_step(l0), 1e-12);
-  EXPECT_EQ(twelve, 12);
   EXPECT_NEAR(n, scene.spec.mps.n0(), 1e-9);
-  // l0^3 per particle: 0.048 m^3 is 6000 l0^3; the lattice's layers meet the walls at uneven gaps.
+  EXPECT_NEAR(lowest, 0.5 * steps[2], 1e-12);          // half a cell over the floor
+  EXPECT_NEAR(nearest_wall_x, 0.5 * steps[0], 1e-12);  // and from the far wall
+  // Each particle 2 hx hy hz: the count times that is the box's volume, 0.048 m^3 (25 x 25 x 19
+  // cells, every other node: 5,938 particles).
   const double fluid = static_cast<double>(ps.size() - ps.fluid_begin);
-  EXPECT_NEAR(fluid, 6000.0, 0.05 * 6000.0);
+  EXPECT_EQ(ps.size() - ps.fluid_begin, 5938u);
+  EXPECT_NEAR(fluid * 2.0 * steps.prod(), 0.048, 0.001 * 0.048);
+}
+
+// A case that places the lattice itself (lattice_origin or lattice_anchor) gets the undistorted one.
+TEST(FccStart, PlacedByTheCaseTheLatticeIsNotStretched) {
+  const std::string text =
+      testing::case_head_3d(0.02, "initial_arrangement = \"fcc\"\nlattice_anchor = [0.0, 0.0, 0.0]") +
+      testing::box_tank_3d("[0.4, 0.4, 0.4]", "[0.4, 0.4, 0.3]");
+  const CaseSpec<3> spec = read_case<3>(toml::parse(text));
+  EXPECT_TRUE(spec.mps.fcc_steps.isZero());
+  EXPECT_NEAR(spec.mps.n0(), lattice_constants<3>(0.02, 2.1 * 0.02, FluidArrangement::Fcc).n0, 1e-12);
 }
 
 }  // namespace

@@ -16,18 +16,18 @@ HexagonalSpacing hexagonal_spacing(double l0) {
 double fcc_step(double l0) { return l0 * std::cbrt(4.0) / 2.0; }
 
 template <int D>
-LatticeConstants lattice_constants(double l0, double re, FluidArrangement arrangement) {
+LatticeConstants lattice_constants(double l0, double re, FluidArrangement arrangement, const Vec<D>& fcc_steps) {
   const Kernel w{re};
   const bool hexagonal = arrangement == FluidArrangement::Hexagonal;
   const bool fcc = arrangement == FluidArrangement::Fcc;
-  const double step = fcc ? fcc_step(l0) : l0;
-  const int m = static_cast<int>(std::ceil(re / std::min(l0, step))) + 1;
+  const Vec<D> step = !fcc ? Vec<D>::Constant(l0) : fcc_steps.isZero() ? Vec<D>::Constant(fcc_step(l0)) : fcc_steps;
+  const int m = static_cast<int>(std::ceil(re / std::min(l0, step.minCoeff()))) + 1;
   double sum_w = 0.0, sum_wr2 = 0.0;
   Vec<D> f_half = Vec<D>::Zero();
   const HexagonalSpacing hex = hexagonal_spacing(l0);
   IVec<D> k = IVec<D>::Constant(-m);
   while (true) {
-    Vec<D> r = k.template cast<double>() * step;
+    Vec<D> r = k.template cast<double>().cwiseProduct(step);
     if (hexagonal) {  // column k[0] of row k[D-1], odd rows offset by half a spacing
       r[0] = hex.along * (k[0] + 0.5 * (std::abs(k[D - 1]) % 2));
       r[D - 1] = hex.between * k[D - 1];
@@ -55,7 +55,7 @@ LatticeConstants lattice_constants(double l0, double re, FluidArrangement arrang
   return c;
 }
 
-template LatticeConstants lattice_constants<2>(double, double, FluidArrangement);
-template LatticeConstants lattice_constants<3>(double, double, FluidArrangement);
+template LatticeConstants lattice_constants<2>(double, double, FluidArrangement, const Vec<2>&);
+template LatticeConstants lattice_constants<3>(double, double, FluidArrangement, const Vec<3>&);
 
 }  // namespace mpsdem

@@ -1,5 +1,7 @@
 #pragma once
 // n0, lambda (eq. 7) and the free-surface reference |F0|, measured on a full-support lattice.
+#include "mpsdem/core/vec.hpp"
+
 namespace mpsdem {
 
 // The lattice the fluid starts on. Under pressure the square (cubic) lattice buckles in shear and
@@ -25,10 +27,12 @@ struct LatticeConstants {
   double f0;        // |F| of eq. (asymmetry) for a particle on a flat free surface, dimensionless
 };
 
-// On the lattice of `arrangement` with l0^D per particle, kernel radius re.
+// On the lattice of `arrangement` with l0^D per particle, kernel radius re. For Fcc, `fcc_steps` is
+// the cubic grid's step along each axis (zero: fcc_step(l0) along all, the undistorted lattice).
 template <int D>
 LatticeConstants lattice_constants(double l0, double re,
-                                   FluidArrangement arrangement = FluidArrangement::Square);
+                                   FluidArrangement arrangement = FluidArrangement::Square,
+                                   const Vec<D>& fcc_steps = Vec<D>::Zero());
 
 // The 2D hexagonal lattice with l0^2 per particle: spacing along a row, and between rows (every
 // other row offset by half a spacing).

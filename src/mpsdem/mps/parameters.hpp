@@ -68,6 +68,9 @@ struct MpsParameters {
   // (pair_offset in gradient_correction.hpp), so a wall pushes only across itself.
   bool normal_wall_pairs = false;
   FluidArrangement arrangement = FluidArrangement::Square;
+  // Fcc: the cubic grid's step along each axis, fitted to the water's extent by the case reader
+  // (fcc_fill in setup/read_case.cpp); zero: fcc_step(spacing) along all.
+  Vec<D> fcc_steps = Vec<D>::Zero();
   std::string pressure_solver = "cg-jacobi";
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
   int solver_max_iterations = 2000;
@@ -92,8 +95,8 @@ struct MpsParameters {
   void finalize() {
     w_density = Kernel{re_density * spacing};
     w_laplacian = Kernel{re_laplacian * spacing};
-    density_constants = lattice_constants<D>(spacing, w_density.re, arrangement);
-    laplacian_constants = lattice_constants<D>(spacing, w_laplacian.re, arrangement);
+    density_constants = lattice_constants<D>(spacing, w_density.re, arrangement, fcc_steps);
+    laplacian_constants = lattice_constants<D>(spacing, w_laplacian.re, arrangement, fcc_steps);
   }
   double n0() const { return density_constants.n0; }
   // Solids closer than this are in a contact film (mps/contact_film.hpp).

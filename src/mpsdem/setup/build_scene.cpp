@@ -142,26 +142,28 @@ std::vector<std::pair<Vec<D>, Vec<D>>> hexagonal_fluid_nodes(const CaseSpec<D>& 
 }
 
 // Lattice nodes origin + step k inside the regions, without duplicates where regions overlap: the
-// square (cubic) lattice, step l0, or the face-centred cubic one, step fcc_step(l0) and only the
-// nodes whose index sum is even.
+// square (cubic) lattice, step l0, or the face-centred cubic one, the grid's step along each axis
+// fcc_steps (fit_fcc_fill in read_case.cpp) and only the nodes whose index sum is even.
 template <int D>
 std::vector<std::pair<Vec<D>, Vec<D>>> fluid_nodes(const CaseSpec<D>& spec) {
   if (spec.mps.arrangement == FluidArrangement::Hexagonal) return hexagonal_fluid_nodes(spec);
   const bool fcc = spec.mps.arrangement == FluidArrangement::Fcc;
-  const double step = fcc ? fcc_step(spec.mps.spacing) : spec.mps.spacing;
-  const double tol = 1e-6 * step;
+  const Vec<D> step = !fcc                         ? Vec<D>::Constant(spec.mps.spacing)
+                      : spec.mps.fcc_steps.isZero() ? Vec<D>::Constant(fcc_step(spec.mps.spacing))
+                                                    : spec.mps.fcc_steps;
+  const double tol = 1e-6 * step.minCoeff();
   std::set<std::array<long, D>> seen;
   std::vector<std::pair<Vec<D>, Vec<D>>> out;  // position, initial velocity
   for (const auto& r : spec.fluid_regions) {
     IVec<D> lo, hi;
     for (int d = 0; d < D; ++d) {
-      lo[d] = static_cast<int>(std::ceil((r.min[d] - spec.lattice_origin[d]) / step - 1e-6));
-      hi[d] = static_cast<int>(std::floor((r.max[d] - spec.lattice_origin[d]) / step + 1e-6));
+      lo[d] = static_cast<int>(std::ceil((r.min[d] - spec.lattice_origin[d]) / step[d] - 1e-6));
+      hi[d] = static_cast<int>(std::floor((r.max[d] - spec.lattice_origin[d]) / step[d] + 1e-6));
     }
     IVec<D> k = lo;
     if ((hi.array() < lo.array()).any()) continue;
     while (true) {
-      const Vec<D> p = spec.lattice_origin + step * k.template cast<double>();
+      const Vec<D> p = spec.lattice_origin + step.cwiseProduct(k.template cast<double>());
       if ((!fcc || k.sum() % 2 == 0) && region_contains(r, p, tol)) {
         std::array<long, D> key;
         for (int d = 0; d < D; ++d) key[d] = k[d];

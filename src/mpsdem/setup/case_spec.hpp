@@ -176,6 +176,7 @@ struct CaseSpec {
   CheckpointSpec checkpoint;
   double fluid_clearance = 0.5;       // fluid lattice nodes closer than this (in l0) to a solid are dropped
   Vec<D> lattice_origin = Vec<D>::Zero();  // set to (l0/2, ...) by the reader unless given
+  bool lattice_origin_given = false;       // numerics.lattice_origin or lattice_anchor in the case
   double neighbor_skin = 0.2;         // Verlet skin, in l0
   std::size_t sort_interval = 100;    // the fluid sorted by neighbour cell every so many steps; 0 = never
   bool remove_escaped_fluid = false;  // fluid leaving the domain box is removed and counted, not a fault

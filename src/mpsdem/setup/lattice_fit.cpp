@@ -133,15 +133,20 @@ std::vector<std::string> lattice_fit_warnings(const Scene<D>& scene) {
       from = std::min(from, ps.x[i][along]);
       to = std::max(to, ps.x[i][along]);
     }
-    if (!std::isfinite(nearest) || to - from < 4.0 * l0 || std::abs(nearest - 0.5 * l0) <= 0.05 * l0) continue;
-    // A close-packed lattice's layers repeat at another step than l0: only the anchor fits it.
-    const bool square = scene.spec.mps.arrangement == FluidArrangement::Square;
+    // Where the first layer fits: half a cell from the face (the fcc grid's step along the axis).
+    const auto& m = scene.spec.mps;
+    const bool square = m.arrangement == FluidArrangement::Square;
+    const double fits = m.arrangement != FluidArrangement::Fcc ? 0.5 * l0
+                        : 0.5 * (m.fcc_steps.isZero() ? fcc_step(l0) : m.fcc_steps[f.axis]);
+    if (!std::isfinite(nearest) || to - from < 4.0 * l0 || std::abs(nearest - fits) <= 0.05 * l0) continue;
     out.push_back(fmt::format(
-        "{}: the fluid's nearest particles lie {:.3g} l0 from its face at {} = {:g} m (0.5 l0 when the "
+        "{}: the fluid's nearest particles lie {:.3g} l0 from its face at {} = {:g} m ({:.3g} l0 when the "
         "lattice fits): the water {} when the run starts; {}put numerics.lattice_anchor on this face",
-        f.solid, nearest / l0, axes[f.axis], f.at,
-        nearest > 0.5 * l0 ? fmt::format("leaves a {:.2g} l0 gap there and slumps into it", nearest / l0 - 0.5)
-                           : "is packed against it",
+        f.solid, nearest / l0, axes[f.axis], f.at, fits / l0,
+        nearest > fits ? fmt::format("leaves a {:.2g} l0 gap there and slumps into it", (nearest - fits) / l0)
+                       : "is packed against it",
+        // A close-packed lattice's layers repeat at another step than l0: only the anchor (or, for
+        // fcc, the default fill fitted to the water's extent) fits it.
         square ? "make the distance between faces a whole number of spacings, or " : ""));
   }
   return out;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -194,6 +195,7 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
   if (t.has("lattice_origin") && t.has("lattice_anchor")) {
     t.fail("lattice_anchor", "give lattice_origin or lattice_anchor, not both (origin = anchor + l0/2)");
   }
+  c.lattice_origin_given = t.has("lattice_anchor") || t.has("lattice_origin");
   c.lattice_origin = t.has("lattice_anchor")
                          ? Vec<D>(t.vec<D>("lattice_anchor").array() + 0.5 * m.spacing)
                          : t.vec<D>("lattice_origin", Vec<D>::Constant(0.5 * m.spacing));
@@ -635,6 +637,30 @@ void read_dem(TomlReader& t, DemSpec& s, double fluid_dt) {
   t.finish();
 }
 
+// The fcc fill fitted to the water's extent: unless the case places the lattice itself, the fluid
+// regions' bounding box is cut along each axis into a whole number of the cubic grid's cells (its
+// step stretched or shrunk to fit, by at most half a step over the extent) and the nodes put at the
+// cells' centres, as the square lattice's `(k + 1/2) l0`; n0 and lambda are taken on that lattice.
+// So the water starts at n0 and fills the box's volume exactly, with its layers half a step from
+// every face of it (an unfitted lattice leaves up to a layer's gap at the far faces, and the water
+// slumps into it).
+template <int D>
+void fit_fcc_fill(CaseSpec<D>& c) {
+  if (c.mps.arrangement != FluidArrangement::Fcc || c.lattice_origin_given || c.fluid_regions.empty()) return;
+  const double h = fcc_step(c.mps.spacing);
+  Vec<D> lo = c.fluid_regions[0].min, hi = c.fluid_regions[0].max;
+  for (const auto& r : c.fluid_regions) {
+    lo = lo.cwiseMin(r.min);
+    hi = hi.cwiseMax(r.max);
+  }
+  for (int d = 0; d < D; ++d) {
+    const double extent = hi[d] - lo[d];
+    c.mps.fcc_steps[d] = extent / std::max(1.0, std::round(extent / h));
+    c.lattice_origin[d] = lo[d] + 0.5 * c.mps.fcc_steps[d];
+  }
+  c.mps.finalize();
+}
+
 // The walls' bounding box, for the "fluid outside the tank" check.
 template <int D>
 void check_fluid_inside_walls(const CaseSpec<D>& c) {
@@ -805,6 +831,7 @@ CaseSpec<D> read_case(const toml::table& root) {
   for (std::size_t i = 0; i < regions.size(); ++i) {
     c.fluid_regions.push_back(read_region<D>(regions[i], region_names, i));
   }
+  fit_fcc_fill(c);
   auto probes = top.tables("probes");
   for (std::size_t i = 0; i < probes.size(); ++i) {
     c.probes.push_back(read_probe<D>(probes[i], probe_names, i, c.mps.spacing, c.mps.w_density.re, c.walls));
