@@ -37,8 +37,8 @@ void print_summary(const Scene<D>& scene) {
              n.dummy, scene.dummy_layers, n.total());
   fmt::print("spacing     l0 = {} m\n", m.spacing);
   if (m.arrangement == FluidArrangement::Fcc) {
-    const Vec<D> steps = m.fcc_steps.isZero() ? Vec<D>::Constant(fcc_step(m.spacing)) : m.fcc_steps;
-    fmt::print("lattice     fcc, grid steps ({:.4f}) l0 (undistorted {:.4f}){}\n", fmt::join(steps / m.spacing, ", "),
+    fmt::print("lattice     fcc, grid steps ({:.4f}) l0 (undistorted {:.4f}){}\n",
+               fmt::join(m.fluid_grid_steps() / m.spacing, ", "),
                fcc_step(m.spacing) / m.spacing, c.lattice_origin_given ? "" : ", fitted to the water's extent");
   } else if (m.arrangement == FluidArrangement::Hexagonal) {
     fmt::print("lattice     hexagonal\n");

@@ -69,7 +69,7 @@ struct MpsParameters {
   bool normal_wall_pairs = false;
   FluidArrangement arrangement = FluidArrangement::Square;
   // Fcc: the cubic grid's step along each axis, fitted to the water's extent by the case reader
-  // (fcc_fill in setup/read_case.cpp); zero: fcc_step(spacing) along all.
+  // (fit_fcc_fill in setup/read_case.cpp); zero: fcc_step(spacing) along all.
   Vec<D> fcc_steps = Vec<D>::Zero();
   std::string pressure_solver = "cg-jacobi";
   double solver_tolerance = 1.0e-8;  // relative residual |b - Ax| / |b|
@@ -99,6 +99,11 @@ struct MpsParameters {
     laplacian_constants = lattice_constants<D>(spacing, w_laplacian.re, arrangement, fcc_steps);
   }
   double n0() const { return density_constants.n0; }
+  // The fluid lattice's grid step along each axis: l0 (square), the fcc grid's (fitted or not).
+  Vec<D> fluid_grid_steps() const {
+    if (arrangement != FluidArrangement::Fcc) return Vec<D>::Constant(spacing);
+    return fcc_steps.isZero() ? Vec<D>::Constant(fcc_step(spacing)) : fcc_steps;
+  }
   // Solids closer than this are in a contact film (mps/contact_film.hpp).
   double film_radius() const { return 2.5 * spacing; }
   double cutoff() const {

@@ -216,7 +216,7 @@ std::string describe_probe(const Scene<D>& scene, const ProbeSpec<D>& s) {
                          s.name, wall_particles(scene, s.wall, s.in_box ? &box : nullptr).size(),
                          scene.spec.walls[s.wall].name, in_box);
     case T::RunUp:
-      return fmt::format("run-up '{}' on {} particles of wall '{}'{}: top of the highest fluid particle (centre + {} "
+      return fmt::format("run-up '{}' on {} particles of wall '{}'{}: top of the highest fluid particle (centre + {:g} "
                          "m) within {:g} m of them (nan when none)",
                          s.name, wall_particles(scene, s.wall, s.in_box ? &box : nullptr).size(),
                          scene.spec.walls[s.wall].name, in_box, s.surface_offset, s.radius);

@@ -148,9 +148,7 @@ template <int D>
 std::vector<std::pair<Vec<D>, Vec<D>>> fluid_nodes(const CaseSpec<D>& spec) {
   if (spec.mps.arrangement == FluidArrangement::Hexagonal) return hexagonal_fluid_nodes(spec);
   const bool fcc = spec.mps.arrangement == FluidArrangement::Fcc;
-  const Vec<D> step = !fcc                         ? Vec<D>::Constant(spec.mps.spacing)
-                      : spec.mps.fcc_steps.isZero() ? Vec<D>::Constant(fcc_step(spec.mps.spacing))
-                                                    : spec.mps.fcc_steps;
+  const Vec<D> step = spec.mps.fluid_grid_steps();
   const double tol = 1e-6 * step.minCoeff();
   std::set<std::array<long, D>> seen;
   std::vector<std::pair<Vec<D>, Vec<D>>> out;  // position, initial velocity

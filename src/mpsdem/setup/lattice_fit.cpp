@@ -136,8 +136,7 @@ std::vector<std::string> lattice_fit_warnings(const Scene<D>& scene) {
     // Where the first layer fits: half a cell from the face (the fcc grid's step along the axis).
     const auto& m = scene.spec.mps;
     const bool square = m.arrangement == FluidArrangement::Square;
-    const double fits = m.arrangement != FluidArrangement::Fcc ? 0.5 * l0
-                        : 0.5 * (m.fcc_steps.isZero() ? fcc_step(l0) : m.fcc_steps[f.axis]);
+    const double fits = m.arrangement != FluidArrangement::Fcc ? 0.5 * l0 : 0.5 * m.fluid_grid_steps()[f.axis];
     if (!std::isfinite(nearest) || to - from < 4.0 * l0 || std::abs(nearest - fits) <= 0.05 * l0) continue;
     out.push_back(fmt::format(
         "{}: the fluid's nearest particles lie {:.3g} l0 from its face at {} = {:g} m ({:.3g} l0 when the "
