@@ -42,6 +42,10 @@ class LatticeShearStability(unittest.TestCase):
         self.assertAlmostEqual(max(abs(mode)), 1.0, places=6)  # along a cube axis
         self.assertLess(zone_scan("fcc", 2.1)[0], 0.0)
         self.assertGreater(zone_scan("fcc", 2.4)[0], 0.05)
+        # The band the solver accepts without a warning (Simulation's start-up warnings): 1.95-2.15.
+        for re in (1.95, 2.0, 2.05, 2.15):
+            self.assertLess(zone_scan("fcc", re)[0], 0.0, msg=f"re = {re}")
+        self.assertGreater(zone_scan("fcc", 1.9)[0], 0.1)
 
 
 if __name__ == "__main__":

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
+#include "mpsdem/coupling/simulation.hpp"
 #include "mpsdem/mps/kernel.hpp"
 #include "mpsdem/mps/lattice_constants.hpp"
+#include "mpsdem/probes/probes.hpp"
 #include "mpsdem/setup/read_case.hpp"
 #include "mpsdem/setup/scene.hpp"
 #include "support/case_text.hpp"
@@ -100,6 +103,24 @@ TEST(FccStart, TheWaterStartsAtItsNumberDensityAndFillsItsBox) {
   const double fluid = static_cast<double>(ps.size() - ps.fluid_begin);
   EXPECT_EQ(ps.size() - ps.fluid_begin, 5938u);
   EXPECT_NEAR(fluid * 2.0 * steps.prod(), 0.048, 0.001 * 0.048);
+  EXPECT_DOUBLE_EQ(scene.spec.mps.particle_volume(), 2.0 * steps.prod());  // 1.0 % over l0^3
+}
+
+// The number-density wave gauge's threshold is half the bulk's density, which on the stretched fill
+// is set by its particles' volume, not l0^3: at rest it reads the box's 0.3 m (0.30041 m; with the
+// l0^3 threshold, 1.0 % too high here, 0.30017 m: the volume matters little to a gauge at rest).
+TEST(FccStart, TheWaveGaugeReadsTheFittedFillsLevel) {
+  const std::string text = testing::case_head_3d(0.02, "initial_arrangement = \"fcc\"") +
+                           testing::box_tank_3d("[0.4, 0.4, 0.4]", "[0.4, 0.4, 0.3]") + R"(
+[[probes]]
+type = "wave_gauge"
+position = [0.2, 0.2]
+)";
+  const Scene<3> scene = build_scene(read_case<3>(toml::parse(text)));
+  const auto& gauge = scene.spec.probes.at(0);
+  const double level = probe_surface_by_density(scene.particles, gauge.position, gauge.radius, gauge.surface_density);
+  std::printf("fitted fcc fill, gauge at rest %.5f m (water 0.3 m)\n", level);
+  EXPECT_NEAR(level, 0.3, 0.05 * 0.02);
 }
 
 // A case that places the lattice itself (lattice_origin or lattice_anchor) gets the undistorted one.
@@ -109,7 +130,25 @@ TEST(FccStart, PlacedByTheCaseTheLatticeIsNotStretched) {
       testing::box_tank_3d("[0.4, 0.4, 0.4]", "[0.4, 0.4, 0.3]");
   const CaseSpec<3> spec = read_case<3>(toml::parse(text));
   EXPECT_TRUE(spec.mps.fcc_steps.isZero());
+  EXPECT_NEAR(spec.mps.particle_volume(), 0.02 * 0.02 * 0.02, 1e-18);
   EXPECT_NEAR(spec.mps.n0(), lattice_constants<3>(0.02, 2.1 * 0.02, FluidArrangement::Fcc).n0, 1e-12);
+}
+
+// The fcc lattice is free of growing shear modes only near the default re_density (zone_scan in
+// tools/lattice_shear_stability.py: 1.95-2.15 l0; +0.09 p/(rho l0^2) at 2.4): a run elsewhere is warned.
+TEST(FccStart, ARadiusWhereTheLatticeBucklesIsWarned) {
+  auto warned = [](const std::string& re) {
+    const std::string text =
+        testing::case_head_3d(0.05, "initial_arrangement = \"fcc\"\nre_density = " + re) +
+        testing::box_tank_3d("[0.4, 0.4, 0.4]", "[0.4, 0.4, 0.2]");
+    const Simulation<3> sim(build_scene(read_case<3>(toml::parse(text))));
+    for (const auto& w : sim.warnings())
+      if (w.find("initial_arrangement = \"fcc\" with re_density") != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_FALSE(warned("2.1"));
+  EXPECT_TRUE(warned("2.4"));
+  EXPECT_TRUE(warned("1.9"));
 }
 
 }  // namespace

@@ -29,9 +29,9 @@ std::vector<Wrench<D>> viscous_loads(const ParticleSet<D>& ps, const typename Ne
   if (params.viscosity == 0.0) return out;
   const auto& lc = params.laplacian_constants;
   // Force on fluid particle i from body particle j: rho V nu 2d/(n0 lambda) (u_j - u_i) W_ij, with
-  // V = l0^d; the body receives the opposite. Summed over the body's particles (few) and their
+  // V the particle volume; the body receives the opposite. Summed over the body's particles (few) and their
   // fluid neighbours.
-  const double c = params.density * std::pow(params.spacing, D) * params.viscosity * 2.0 * D / (lc.n0 * lc.lambda);
+  const double c = params.density * params.particle_volume() * params.viscosity * 2.0 * D / (lc.n0 * lc.lambda);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     for (std::size_t j = bodies[b].begin; j < bodies[b].end; ++j) {
       if (ps.kind[j] == Kind::Fluid) continue;

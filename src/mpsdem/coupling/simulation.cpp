@@ -54,6 +54,16 @@ Simulation<D>::Simulation(Scene<D> scene)
         : pairs ? "the pressure profile is 3.9 % off (3 % by default) and the side walls take 1.5 % too little"
                 : "it leaves the floor pressure 3.5 % low and the pressure profile 11 % off"));
   }
+  const double re = scene_.spec.mps.re_density;
+  if (scene_.spec.mps.arrangement == FluidArrangement::Fcc && (re < 1.95 - 1e-9 || re > 2.15 + 1e-9)) {
+    // zone_scan in tools/lattice_shear_stability.py: no growing shear mode of the fcc lattice for
+    // re_density 1.95-2.15 l0; outside it stability comes and goes as shells cross re (+0.09 at 2.4).
+    warnings_.push_back(fmt::format(
+        "numerics.initial_arrangement = \"fcc\" with re_density = {:g} l0: the fcc lattice is checked free of "
+        "growing shear modes only for re_density 1.95-2.15 l0 (the default 2.1); at other radii it may buckle as "
+        "the cubic one does (tools/lattice_shear_stability.py, zone_scan, gives the growth rate)",
+        re));
+  }
   for (const auto& b : scene_.spec.bodies) {
     if (b.release_time >= scene_.spec.time.end) {
       warnings_.push_back(fmt::format("body '{}' is held for the whole run (release_time {} s, time.end {} s)", b.name,

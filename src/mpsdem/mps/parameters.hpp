@@ -104,6 +104,12 @@ struct MpsParameters {
     if (arrangement != FluidArrangement::Fcc) return Vec<D>::Constant(spacing);
     return fcc_steps.isZero() ? Vec<D>::Constant(fcc_step(spacing)) : fcc_steps;
   }
+  // The volume of one fluid particle at the start: l0^D, except on a fitted fcc fill, whose grid is
+  // stretched per axis (two grid cells per particle).
+  double particle_volume() const {
+    if (arrangement != FluidArrangement::Fcc) return std::pow(spacing, D);
+    return 2.0 * fluid_grid_steps().prod();
+  }
   // Solids closer than this are in a contact film (mps/contact_film.hpp).
   double film_radius() const { return 2.5 * spacing; }
   double cutoff() const {

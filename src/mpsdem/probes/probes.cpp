@@ -163,7 +163,7 @@ WallForceProbe<D>::WallForceProbe(const Scene<D>& scene, int wall, const std::pa
     : grid_(scene.spec.mps.w_density.re),
       w_(scene.spec.mps.w_density),
       n0_(scene.spec.mps.n0()),
-      volume_(std::pow(scene.spec.mps.spacing, D)),
+      volume_(scene.spec.mps.particle_volume()),
       dummy_pressure_(scene.spec.mps.pressure_operator == PressureOperator::Laplacian) {
   const auto ids = wall_particles(scene, wall, box);
   particles_ = ids.size();

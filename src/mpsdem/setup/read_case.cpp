@@ -392,8 +392,9 @@ FluidRegionSpec<D> read_region(TomlReader& t, std::set<std::string>& names, std:
 }
 
 template <int D>
-ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t index, double l0,
-                        double re, const std::vector<WallSpec<D>>& walls) {
+ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t index, const MpsParameters<D>& mps,
+                        const std::vector<WallSpec<D>>& walls) {
+  const double l0 = mps.spacing, re = mps.w_density.re;
   ProbeSpec<D> p;
   p.name = read_name(t, fmt::format("probe{}", index), names);
   const std::string type =
@@ -438,9 +439,11 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
     } else {
       if (t.has("half_width")) t.fail("half_width", "belongs to method = \"highest_particle\"; this gauge takes radius");
       p.radius = t.positive("radius", 3.0 * l0);
-      p.surface_density = 0.5 * Kernel{p.radius}.integral<D>() / std::pow(l0, D);
+      const double volume = mps.particle_volume();
+      p.surface_density = 0.5 * Kernel{p.radius}.integral<D>() / volume;
       // A lone particle's own weight, w(0), must stay below the threshold or spray reads as water.
-      const double smallest = l0 * std::pow(2.0 * Kernel{1.0}(0.0) / Kernel{1.0}.integral<D>(), 1.0 / D);
+      const double smallest =
+          std::pow(volume, 1.0 / D) * std::pow(2.0 * Kernel{1.0}(0.0) / Kernel{1.0}.integral<D>(), 1.0 / D);
       if (p.radius <= smallest)
         t.fail("radius", fmt::format("must exceed {:.3g} m ({:.3g} l0): below it a lone particle's own weight reaches "
                                      "half the bulk's number density and spray reads as water", smallest, smallest / l0));
@@ -834,7 +837,7 @@ CaseSpec<D> read_case(const toml::table& root) {
   fit_fcc_fill(c);
   auto probes = top.tables("probes");
   for (std::size_t i = 0; i < probes.size(); ++i) {
-    c.probes.push_back(read_probe<D>(probes[i], probe_names, i, c.mps.spacing, c.mps.w_density.re, c.walls));
+    c.probes.push_back(read_probe<D>(probes[i], probe_names, i, c.mps, c.walls));
   }
   auto bodies = top.tables("bodies");
   std::set<std::string> body_names;
