@@ -110,7 +110,7 @@ HydrostaticResult<D> run_hydrostatic(const std::string& name, double width, doub
   }
   r.profile_l2 = std::sqrt(perr2 / pref2);
   const double cross = std::pow(width, D - 2);  // the side wall's width in 3D
-  const double weight = rho * g * std::pow(l0, D) * static_cast<double>(r.fluid_start);
+  const double weight = rho * g * spec.mps.particle_volume() * static_cast<double>(r.fluid_start);
   r.side_force_ratio = -(side_sum / force_samples) / (0.5 * rho * g * depth * depth * cross);
   r.total_force_ratio = -(total_sum / force_samples) / weight;
   r.fluid_end = sim.particles().fluid_count();

@@ -106,6 +106,19 @@ TEST(FccStart, TheWaterStartsAtItsNumberDensityAndFillsItsBox) {
   EXPECT_DOUBLE_EQ(scene.spec.mps.particle_volume(), 2.0 * steps.prod());  // 1.0 % over l0^3
 }
 
+// The cell counts are chosen for a particle volume near l0^3, the walls' own: in a box of ten
+// spacings, 12.6 undistorted steps per side, rounding each axis (13 cells) would give 0.910 l0^3 and
+// the square floor would read 9 % under-full against the fill's n0; 13 x 13 x 12 gives 0.986 l0^3.
+TEST(FccStart, TheFitKeepsTheParticleVolumeNearTheWalls) {
+  const std::string text = testing::case_head_3d(0.01, "initial_arrangement = \"fcc\"") +
+                           testing::box_tank_3d("[0.1, 0.1, 0.15]", "[0.1, 0.1, 0.1]");
+  const CaseSpec<3> spec = read_case<3>(toml::parse(text));
+  EXPECT_NEAR(spec.mps.fcc_steps[0], 0.1 / 13.0, 1e-15);
+  EXPECT_NEAR(spec.mps.fcc_steps[1], 0.1 / 13.0, 1e-15);
+  EXPECT_NEAR(spec.mps.fcc_steps[2], 0.1 / 12.0, 1e-15);
+  EXPECT_NEAR(spec.mps.particle_volume() / 1e-6, 0.9862, 1e-4);
+}
+
 // The number-density wave gauge's threshold is half the bulk's density, which on the stretched fill
 // is set by its particles' volume, not l0^3: at rest it reads the box's 0.3 m (0.30041 m; with the
 // l0^3 threshold, 1.0 % too high here, 0.30017 m: the volume matters little to a gauge at rest).

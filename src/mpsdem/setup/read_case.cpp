@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <regex>
 #include <set>
@@ -642,7 +643,7 @@ void read_dem(TomlReader& t, DemSpec& s, double fluid_dt) {
 
 // The fcc fill fitted to the water's extent: unless the case places the lattice itself, the fluid
 // regions' bounding box is cut along each axis into a whole number of the cubic grid's cells (its
-// step stretched or shrunk to fit, by at most half a step over the extent) and the nodes put at the
+// step stretched or shrunk to fit, by less than a step over the extent) and the nodes put at the
 // cells' centres, as the square lattice's `(k + 1/2) l0`; n0 and lambda are taken on that lattice.
 // So the water starts at n0 and fills the box's volume exactly, with its layers half a step from
 // every face of it (an unfitted lattice leaves up to a layer's gap at the far faces, and the water
@@ -656,11 +657,29 @@ void fit_fcc_fill(CaseSpec<D>& c) {
     lo = lo.cwiseMin(r.min);
     hi = hi.cwiseMax(r.max);
   }
-  for (int d = 0; d < D; ++d) {
-    const double extent = hi[d] - lo[d];
-    c.mps.fcc_steps[d] = extent / std::max(1.0, std::round(extent / h));
-    c.lattice_origin[d] = lo[d] + 0.5 * c.mps.fcc_steps[d];
+  // Each axis takes the whole number of cells just under or just over extent / h; of those 2^D
+  // choices the one whose particle volume (2 hx hy hz) is nearest l0^D, because the walls' and
+  // the dummies' square lattice has l0^D per particle, and a fill denser or sparser than that makes
+  // them read under- or over-full against the fill's n0 (rounding each axis alone: 0.910 l0^3 in a
+  // box of 10 spacings, whose floor then read 9 % under-full). Ties: the least stretched.
+  const Vec<D> extent = hi - lo;
+  double best_volume = std::numeric_limits<double>::infinity(), best_stretch = best_volume;
+  for (int choice = 0; choice < (1 << D); ++choice) {
+    Vec<D> steps;
+    double stretch = 0.0;
+    for (int d = 0; d < D; ++d) {
+      const double cells = std::max(1.0, (choice >> d & 1) ? std::ceil(extent[d] / h) : std::floor(extent[d] / h));
+      steps[d] = extent[d] / cells;
+      stretch += std::abs(std::log(steps[d] / h));
+    }
+    const double volume_error = std::abs(std::log(2.0 * steps.prod() / std::pow(c.mps.spacing, D)));
+    if (volume_error < best_volume - 1e-12 || (volume_error < best_volume + 1e-12 && stretch < best_stretch)) {
+      best_volume = volume_error;
+      best_stretch = stretch;
+      c.mps.fcc_steps = steps;
+    }
   }
+  for (int d = 0; d < D; ++d) c.lattice_origin[d] = lo[d] + 0.5 * c.mps.fcc_steps[d];
   c.mps.finalize();
 }
 
