@@ -5,7 +5,7 @@ validation/report/README.md with figures (scripts/validate is the entry point).
     /usr/bin/python3 tools/validate_report.py [--quick] [--jobs 2] [--mpsdem build/mpsdem]
 
 --quick: the spacings of the test suite (about 15 minutes on 2 cores). Without it, also the
-paper-resolution Heinrich runs, the time-step study and the 3D Enet & Grilli benchmark (about 2 hours on 2 cores).
+paper-resolution Heinrich runs, the time-step study and the 3D Enet & Grilli benchmark (about 5 hours on 2 cores, most of it its three 3D runs).
 --convergence: only the spacing convergence study, into validation/report/convergence (its finest
 spacing takes many hours). --only KEY[,KEY]: rerun and rebuild only those sections (keys as in main's
 sections_def, e.g. standing_wave) in the existing report, keeping the others, their verdicts and the
@@ -159,7 +159,8 @@ class Section:
             particles = info.get("particles", {})
             conserved = particles.get("fluid") == particles.get("fluid_at_end")
             guard = particles.get("wall_corrections")
-            out += ["", f"Wall time {run.wall:.0f} s (1 thread). Particles {particles.get('total', '?')}; fluid "
+            threads = info.get("threads", 1)  # as the run was made (a reproduce command gives 1)
+            out += ["", f"Wall time {run.wall:.0f} s ({threads} thread{'s' if threads != 1 else ''}). Particles {particles.get('total', '?')}; fluid "
                     f"{particles.get('fluid', '?')} at the start, {particles.get('fluid_at_end', '?')} at the end "
                     f"(mass {'conserved' if conserved else '**not conserved**'})"
                     + (f"; fluid particles put back out of a wall by the wall guard: {guard}." if guard is not None else "."),
@@ -1210,8 +1211,13 @@ def main():
         runs["sub_0.01_cfl"] = Run("sub_0.01_cfl", "heinrich_submarine/case.toml",
                                    ["time.end=2.0", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
         runs["enet_grilli"] = Run("enet_grilli", "enet_grilli_2007/case.toml", [], run_root)
-        runs["enet_grilli_gamma_speed"] = Run("enet_grilli_gamma_speed", "enet_grilli_2007/case.toml",
-                                              ["numerics.gamma_speed=100.0", "time.end=2.6"], run_root)
+        # The two factors of the crest and the trough, apart: the corrected gradient on the case's
+        # cubic start, and the close-packed start with the paper's gradient (docs/validation.md).
+        runs["enet_grilli_cubic_pairs"] = Run("enet_grilli_cubic_pairs", "enet_grilli_2007/case.toml",
+                                              ["numerics.gradient_correction=moment_matrix_pairs", "time.end=2.96"],
+                                              run_root)
+        runs["enet_grilli_fcc"] = Run("enet_grilli_fcc", "enet_grilli_2007/case.toml",
+                                      ["numerics.initial_arrangement=fcc", "time.end=2.96"], run_root)
     convergence = {}
     if args.convergence:
         for h in CONVERGENCE_SLIDE:
@@ -1271,9 +1277,10 @@ def main():
         ("standing_wave_0.005", ["standing_wave_0.005"],
          lambda: standing_wave(runs["standing_wave_0.005"], out, "_0.005")),
         ("standing_wave_3d", ["standing_wave_3d"], lambda: standing_wave(runs["standing_wave_3d"], out, "_3d")),
-        ("enet_grilli", ["enet_grilli", "enet_grilli_gamma_speed"],
+        ("enet_grilli", ["enet_grilli", "enet_grilli_cubic_pairs", "enet_grilli_fcc"],
          lambda: enet_grilli([("the case", runs["enet_grilli"]),
-                              ("gamma_speed 100 m/s", runs["enet_grilli_gamma_speed"])], out))]
+                              ("corrected gradient", runs["enet_grilli_cubic_pairs"]),
+                              ("fcc start", runs["enet_grilli_fcc"])], out))]
     if not args.quick and not args.convergence:
         sections_def += full_def
     only = [k for k in args.only.split(",") if k] if args.only else []
@@ -1287,7 +1294,7 @@ def main():
     if only:
         sections_def = [d for d in sections_def if d[0] in only]
         runs = {k: runs[k] for k in sorted({r for _, keys, _ in sections_def for r in keys})}
-    full = "" if args.quick or args.convergence or only else " (about 2 hours on 2 cores)"
+    full = "" if args.quick or args.convergence or only else " (about 5 hours on 2 cores)"
     print(f"validate: {len(runs)} runs, {args.jobs} at a time{full}",
           flush=True)
     t0 = time.time()
