@@ -152,7 +152,9 @@ TEST(FccStart, PlacedByTheCaseTheLatticeIsNotStretched) {
 TEST(FccStart, ARadiusWhereTheLatticeBucklesIsWarned) {
   auto warned = [](const std::string& re) {
     const std::string text =
-        testing::case_head_3d(0.05, "initial_arrangement = \"fcc\"\nre_density = " + re) +
+        // cg-ic: the default AMG goes through hypre and starts Open MPI, whose start-up leaks
+        // (scripts/sanitize runs the unit tests with leak checks on).
+        testing::case_head_3d(0.05, "initial_arrangement = \"fcc\"\npressure_solver = \"cg-ic\"\nre_density = " + re) +
         testing::box_tank_3d("[0.4, 0.4, 0.4]", "[0.4, 0.4, 0.2]");
     const Simulation<3> sim(build_scene(read_case<3>(toml::parse(text))));
     for (const auto& w : sim.warnings())
