@@ -443,8 +443,7 @@ ProbeSpec<D> read_probe(TomlReader& t, std::set<std::string>& names, std::size_t
       const double volume = mps.particle_volume();
       p.surface_density = 0.5 * Kernel{p.radius}.integral<D>() / volume;
       // A lone particle's own weight, w(0), must stay below the threshold or spray reads as water.
-      const double smallest =
-          std::pow(volume, 1.0 / D) * std::pow(2.0 * Kernel{1.0}(0.0) / Kernel{1.0}.integral<D>(), 1.0 / D);
+      const double smallest = std::pow(2.0 * Kernel{1.0}(0.0) * volume / Kernel{1.0}.integral<D>(), 1.0 / D);
       if (p.radius <= smallest)
         t.fail("radius", fmt::format("must exceed {:.3g} m ({:.3g} l0): below it a lone particle's own weight reaches "
                                      "half the bulk's number density and spray reads as water", smallest, smallest / l0));
