@@ -14,8 +14,8 @@ mass rho l0^d, as in the solver). sigma^2 > 0: the mode grows at the rate sqrt(s
 < 0: it oscillates. docs/theory.md ("The square lattice buckles under pressure") has the numbers
 and what they explain.
 
-In 3D (`zone_scan`) the whole Brillouin zone of a Bravais lattice (simple cubic, or face-centred
-cubic of the same volume per particle) is scanned: for each wave vector q the pair forces' dynamical
+`zone_scan` scans the whole Brillouin zone of a Bravais lattice (in 2D square or hexagonal, in 3D
+simple cubic or face-centred cubic, each of the same volume per particle): for each wave vector q the pair forces' dynamical
 matrix M(q) = sum_j A(R_j) (1 - cos q.R_j), A the linearised pair force, restricted to the
 displacements whose first-order divergence (eq. 5's sum, proportional to e . sum_j sin(q.R_j) R_j
 W / R^2) vanishes: the ones the pressure equation does not resist. Its largest eigenvalue is the
@@ -86,40 +86,47 @@ def growth(kind, re, n=12, eps=1e-6):
 
 
 def primitive_vectors(kind):
-    """Rows: the primitive vectors of the 3D lattice `kind` with one particle per unit volume."""
+    """Rows: the primitive vectors of the Bravais lattice `kind` with one particle per unit volume
+    (3D: "cubic", "fcc"; 2D: "square", "hexagonal")."""
     if kind == "cubic":
         return np.eye(3)
+    if kind == "square":
+        return np.eye(2)
+    if kind == "hexagonal":  # triangular, scaled to unit area per particle (as `lattice`)
+        s = np.sqrt(2.0 / np.sqrt(3.0))
+        return s * np.array([[1.0, 0.0], [0.5, np.sqrt(3.0) / 2.0]])
     a = 4.0 ** (1.0 / 3.0)  # fcc: the cube of side a holds four particles
     return 0.5 * a * np.array([[0.0, 1.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0]])
 
 
 def zone_scan(kind, re, n=12):
-    """Largest sigma^2 [p / (rho l0^2)] over divergence-free modes of the 3D lattice `kind`, on an
-    n^3 grid of wave vectors over the primitive reciprocal cell; returns (sigma^2, q, mode)."""
+    """Largest sigma^2 [p / (rho l0^2)] over divergence-free modes of the lattice `kind` (2D or
+    3D), on an n^d grid of wave vectors over the primitive reciprocal cell; returns (sigma^2, q, mode)."""
     a = primitive_vectors(kind)
+    d = a.shape[0]
     m = int(np.ceil(2.0 * re / np.linalg.norm(a, axis=1).min())) + 1
-    k = np.stack(np.meshgrid(*[np.arange(-m, m + 1)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    k = np.stack(np.meshgrid(*[np.arange(-m, m + 1)] * d, indexing="ij"), -1).reshape(-1, d)
     r = k @ a
     dist = np.linalg.norm(r, axis=1)
     keep = (dist > 0.0) & (dist < re)
     r, dist = r[keep], dist[keep]
     w = kernel(dist, re)
-    c = 2.0 * 3 / w.sum()  # the pair force's magnitude is c W / r (p = rho = 1)
+    c = 2.0 * d / w.sum()  # the pair force's magnitude is c W / r (p = rho = 1)
     h = 1e-6
     f = c * w / dist
     f_prime = c * (kernel(dist + h, re) / (dist + h) - kernel(dist - h, re) / (dist - h)) / (2.0 * h)
     rr = r[:, :, None] * r[:, None, :] / dist[:, None, None] ** 2
-    pair = f_prime[:, None, None] * rr + (f / dist)[:, None, None] * (np.eye(3) - rr)
+    pair = f_prime[:, None, None] * rr + (f / dist)[:, None, None] * (np.eye(d) - rr)
     b = 2.0 * np.pi * np.linalg.inv(a).T
     best = (-np.inf, None, None)
     grid = np.arange(n) / n
-    for kq in np.stack(np.meshgrid(grid, grid, grid, indexing="ij"), -1).reshape(-1, 3)[1:]:
+    for kq in np.stack(np.meshgrid(*[grid] * d, indexing="ij"), -1).reshape(-1, d)[1:]:
         q = kq @ b
         phase = r @ q
         dyn = (pair * (1.0 - np.cos(phase))[:, None, None]).sum(0)
         div = (np.sin(phase)[:, None] * r * (w / dist ** 2)[:, None]).sum(0)
         if np.linalg.norm(div) > 1e-9:
-            basis = np.linalg.svd(np.eye(3) - np.outer(div, div) / div.dot(div))[0][:, :2]
+            basis = np.linalg.svd(np.eye(d) - np.outer(div, div) / div.dot(div))[0][:, :d - 1]
             val, vec = np.linalg.eigh(basis.T @ dyn @ basis)
             vec = basis @ vec
         else:  # every direction is divergence-free (a zone-boundary point)
@@ -137,10 +144,10 @@ def main():
         for re in args.radii:
             g = growth(kind, re)
             print(f"{kind:9s} re = {re:.1f} l0: " + "; ".join(f"{k}: {v:+.3f}" for k, v in g.items()))
-    for kind in ("cubic", "fcc"):
+    for kind in ("square", "hexagonal", "cubic", "fcc"):
         for re in args.radii:
             s2, q, mode = zone_scan(kind, re)
-            print(f"3D {kind:5s} re = {re:.1f} l0: largest sigma^2 {s2:+.3f} at q l0 / pi = "
+            print(f"{len(q)}D {kind:9s} re = {re:.1f} l0: largest sigma^2 {s2:+.3f} at q l0 / pi = "
                   f"{np.round(q / np.pi, 3)}, mode {np.round(mode, 3)}")
 
 

@@ -1,6 +1,6 @@
 """Unit tests of tools/lattice_shear_stability.py: the square lattice's buckling against its
 closed form, and the hexagonal lattice's stability; in 3D the cubic lattice's buckling and the
-face-centred cubic lattice's stability at re = 2.1 l0."""
+face-centred cubic lattice's stability at re = 2.1 l0; the 2D zone scan against the modes."""
 import os
 import sys
 import unittest
@@ -32,6 +32,15 @@ class LatticeShearStability(unittest.TestCase):
                 self.assertGreater(s2, 0.0, f"square, re = {re}: {mode}")
             for mode, s2 in growth("hexagonal", re).items():
                 self.assertLess(s2, 1e-9, f"hexagonal, re = {re}: {mode}")
+
+    def test_2d_zone_scan_finds_the_square_lattices_columns_and_no_growth_on_the_hexagonal(self):
+        # The square lattice's fastest mode over its whole zone is the alternate columns' slide
+        # (q = (pi, 0) / l0); the hexagonal lattice has none that grows at any radius tried,
+        # 1.6-4.2 l0 (docs/theory.md): just under a shell it is neutral (-0.0001 at 2.82 l0).
+        s2, q, mode = zone_scan("square", 2.1)
+        self.assertAlmostEqual(s2, growth("square", 2.1)[COLUMNS], places=4)
+        for re in (1.8, 2.1, 2.5, 3.1, 4.0):
+            self.assertLess(zone_scan("hexagonal", re)[0], 0.0, msg=f"re = {re}")
 
     def test_3d_cubic_lattice_buckles_and_the_fcc_does_not_at_the_density_radius(self):
         # The cubic lattice's two-plane checkerboard (q = (0, pi, pi) / l0) slides along x at
