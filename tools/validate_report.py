@@ -1080,12 +1080,15 @@ def enet_grilli(runs, out, window=(0.0, 2.35), quiet=0.6):
     t_m = data["t"]
     run = runs[0][1]
     with open(os.path.join(run.dir, "case.toml"), "rb") as f:
-        release = tomllib.load(f)["bodies"][0]["release_time"]
+        case = tomllib.load(f)
+    release = case["bodies"][0]["release_time"]
+    start = {"fcc": "face-centred cubic", "square": "cubic"}[case["numerics"].get("initial_arrangement", "square")]
     targets = {k: tolerance("enet_grilli_2007", k) for k in ("extremes", "extreme_times", "nrmse")}
     s = Section("Enet & Grilli (2007): a 3D submarine slide's waves (`cases/enet_grilli_2007`)", run,
                 "The NTHMP landslide benchmark 2: a quasi-Gaussian slide (b = 0.395 m, w = 0.680 m, T = 0.082 m) "
                 "on its measured law of motion (ln cosh, u_t = 1.70 m/s, a0 = 1.12 m/s^2) down a 15 degree slope "
-                "from a submergence of 61 mm; half the tank in 3D at l0 = 0.03 m. The measured elevations at "
+                "from a submergence of 61 mm; half the tank in 3D at l0 = 0.03 m, the water started on a "
+                f"{start} lattice (the case's `numerics.initial_arrangement`). The measured elevations at "
                 "gauges 2-4 (a measured file, 5-point moving average as the benchmark's comparison) against the "
                 f"runs over {window[0]:g}-{window[1]:g} s after the release (the end wall's reflection can arrive "
                 "after that: the case's README). Per gauge: the deepest trough and the highest crest in the "
@@ -1211,13 +1214,14 @@ def main():
         runs["sub_0.01_cfl"] = Run("sub_0.01_cfl", "heinrich_submarine/case.toml",
                                    ["time.end=2.0", "time.dt=", "time.cfl=0.2", "time.dt_max=5e-4"], run_root)
         runs["enet_grilli"] = Run("enet_grilli", "enet_grilli_2007/case.toml", [], run_root)
-        # The two factors of the crest and the trough, apart: the corrected gradient on the case's
-        # cubic start, and the close-packed start with the paper's gradient (docs/validation.md).
+        # The case's two factors apart (docs/validation.md): the cubic start with the paper's gradient,
+        # and the cubic start with the corrected gradient.
+        runs["enet_grilli_cubic"] = Run("enet_grilli_cubic", "enet_grilli_2007/case.toml",
+                                        ["numerics.initial_arrangement=square", "time.end=2.96"], run_root)
         runs["enet_grilli_cubic_pairs"] = Run("enet_grilli_cubic_pairs", "enet_grilli_2007/case.toml",
-                                              ["numerics.gradient_correction=moment_matrix_pairs", "time.end=2.96"],
+                                              ["numerics.initial_arrangement=square",
+                                               "numerics.gradient_correction=moment_matrix_pairs", "time.end=2.96"],
                                               run_root)
-        runs["enet_grilli_fcc"] = Run("enet_grilli_fcc", "enet_grilli_2007/case.toml",
-                                      ["numerics.initial_arrangement=fcc", "time.end=2.96"], run_root)
     convergence = {}
     if args.convergence:
         for h in CONVERGENCE_SLIDE:
@@ -1277,10 +1281,10 @@ def main():
         ("standing_wave_0.005", ["standing_wave_0.005"],
          lambda: standing_wave(runs["standing_wave_0.005"], out, "_0.005")),
         ("standing_wave_3d", ["standing_wave_3d"], lambda: standing_wave(runs["standing_wave_3d"], out, "_3d")),
-        ("enet_grilli", ["enet_grilli", "enet_grilli_cubic_pairs", "enet_grilli_fcc"],
+        ("enet_grilli", ["enet_grilli", "enet_grilli_cubic", "enet_grilli_cubic_pairs"],
          lambda: enet_grilli([("the case", runs["enet_grilli"]),
-                              ("corrected gradient", runs["enet_grilli_cubic_pairs"]),
-                              ("fcc start", runs["enet_grilli_fcc"])], out))]
+                              ("cubic start", runs["enet_grilli_cubic"]),
+                              ("cubic start, corrected gradient", runs["enet_grilli_cubic_pairs"])], out))]
     if not args.quick and not args.convergence:
         sections_def += full_def
     only = [k for k in args.only.split(",") if k] if args.only else []
