@@ -33,6 +33,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from lattice_stiffness import kernel  # noqa: E402  (eq. 3, as mps/kernel.hpp)
 
 
+HEXAGONAL_SPACING = np.sqrt(2.0 / np.sqrt(3.0))  # the triangular lattice's spacing at unit area per particle
+
+
 def lattice(kind, n):
     """n x n particles of unit area each, periodic: positions, box, and each particle's (column, row)."""
     i, j = np.divmod(np.arange(n * n), n)
@@ -40,7 +43,7 @@ def lattice(kind, n):
         x = np.stack([i, j], 1).astype(float)
         box = np.array([n, n], float)
     else:  # hexagonal (rows offset by half a spacing), scaled to the same area per particle
-        s = np.sqrt(2.0 / np.sqrt(3.0))
+        s = HEXAGONAL_SPACING
         x = np.stack([i + 0.5 * (j % 2), j * np.sqrt(3.0) / 2.0], 1) * s
         box = np.array([n, n * np.sqrt(3.0) / 2.0]) * s
     return x, box, i, j
@@ -93,8 +96,7 @@ def primitive_vectors(kind):
     if kind == "square":
         return np.eye(2)
     if kind == "hexagonal":  # triangular, scaled to unit area per particle (as `lattice`)
-        s = np.sqrt(2.0 / np.sqrt(3.0))
-        return s * np.array([[1.0, 0.0], [0.5, np.sqrt(3.0) / 2.0]])
+        return HEXAGONAL_SPACING * np.array([[1.0, 0.0], [0.5, np.sqrt(3.0) / 2.0]])
     a = 4.0 ** (1.0 / 3.0)  # fcc: the cube of side a holds four particles
     return 0.5 * a * np.array([[0.0, 1.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0]])
 
