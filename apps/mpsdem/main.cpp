@@ -62,10 +62,11 @@ void print_summary(const Scene<D>& scene) {
   }
   if (m.gradient_correction != GradientCorrection::None) {
     const bool pairs = m.gradient_correction == GradientCorrection::MomentMatrixPairs;
-    fmt::print("            {} (the paper's eq. 4: none){}{}\n",
+    fmt::print("            {} (the paper's eq. 4: none){}{}{}\n",
                pairs ? "gradient and divergence corrected pair by pair, K = (C_i + C_j) / 2, C = M^-1"
                      : "gradient corrected by the moment matrix, C = M^-1",
                m.normal_wall_pairs ? "; fluid-solid pairs along the solid's normal" : "",
+               m.plain_gradient_near_surface ? "; eq. 4 uncorrected on the free surface and beside it" : "",
                D == 3 ? "; 3D: see the run's warning" : "");
   }
   if (m.arrangement == FluidArrangement::Hexagonal) {

@@ -154,6 +154,33 @@ TEST(GradientCorrection, OperatorStaysSymmetricPositiveDefiniteAndMatrixFreeEqua
   EXPECT_GT((Eigen::MatrixXd(plain.a) - m).norm(), 1e-3 * m.norm());
 }
 
+// numerics.near_surface_gradient = "plain": C = I exactly on the free surface and on every fluid
+// particle with a free-surface one within re, the full correction everywhere else; the pair form's
+// operator stays symmetric positive definite.
+TEST(GradientCorrection, PlainNearTheSurfaceLeavesEq4ThereAndTheCorrectionElsewhere) {
+  Arrangement a = make_arrangement(GradientCorrection::MomentMatrixPairs, 0.15, true);
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) a.ps.surface[i] = a.ps.x[i].y() > 0.22;  // rows 22 and 23 (jittered by 0.15 l0)
+  std::vector<Mat<2>> full, plain;
+  moment_matrix_correction(a.ps, a.near, a.params.w_density, a.params.n0(), full);
+  moment_matrix_correction(a.ps, a.near, a.params.w_density, a.params.n0(), plain, false, true);
+  std::size_t on_surface = 0, beside = 0, corrected = 0;
+  for (std::size_t i = a.ps.fluid_begin; i < a.ps.size(); ++i) {
+    const std::size_t f = i - a.ps.fluid_begin;
+    if (near_free_surface(a.ps, a.near, a.params.w_density, i)) {
+      EXPECT_EQ(plain[f], (Mat<2>::Identity()));
+      ++(a.ps.surface[i] ? on_surface : beside);
+    } else {
+      EXPECT_EQ(plain[f], full[f]);
+      corrected += (full[f] - Mat<2>::Identity()).norm() > 1e-3;
+    }
+  }
+  EXPECT_EQ(on_surface, 2u * 24u);  // the two top rows
+  EXPECT_GT(beside, 24u);  // the row under them (l0 from row 22) and some of the next (2 l0, jittered about re = 2.1 l0)
+  EXPECT_GT(corrected, 300u);       // the jittered interior keeps its C != I
+  a.params.plain_gradient_near_surface = true;
+  checked_operator(a, 17);
+}
+
 // The pair form ("moment_matrix_pairs"): where C is uniform (the affinely strained block, two
 // supports from its edge) K_ij = C and -D_K^T p is exact for a linear p, as the per-particle form.
 TEST(GradientCorrection, PairFormExactForALinearFieldWhereTheStrainIsUniform) {

@@ -8,7 +8,7 @@ namespace mpsdem {
 
 template <int D>
 void moment_matrix_correction(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, double n0,
-                              std::vector<Mat<D>>& correction, bool normal_wall_pairs) {
+                              std::vector<Mat<D>>& correction, bool normal_wall_pairs, bool plain_near_surface) {
   const std::size_t fb = ps.fluid_begin;
   const std::size_t nf = ps.size() - fb;
   correction.resize(nf);
@@ -16,6 +16,10 @@ void moment_matrix_correction(const ParticleSet<D>& ps, const NeighborList& near
 #pragma omp parallel for schedule(static)
   for (std::size_t f = 0; f < nf; ++f) {
     const std::size_t i = fb + f;
+    if (plain_near_surface && near_free_surface(ps, near, w, i)) {
+      correction[f] = Mat<D>::Identity();
+      continue;
+    }
     Mat<D> m = Mat<D>::Zero();
     for (std::uint32_t j : near.of(i)) {
       const Vec<D> rij = ps.x[j] - ps.x[i];
@@ -59,9 +63,9 @@ void pair_weighted_divergence(const ParticleSet<D>& ps, const NeighborList& near
 }
 
 template void moment_matrix_correction<2>(const ParticleSet<2>&, const NeighborList&, const Kernel&, double,
-                                          std::vector<Mat<2>>&, bool);
+                                          std::vector<Mat<2>>&, bool, bool);
 template void moment_matrix_correction<3>(const ParticleSet<3>&, const NeighborList&, const Kernel&, double,
-                                          std::vector<Mat<3>>&, bool);
+                                          std::vector<Mat<3>>&, bool, bool);
 
 template void pair_weighted_divergence<2>(const ParticleSet<2>&, const NeighborList&, const Kernel&, double,
                                           const std::vector<Mat<2>>&, const std::vector<Vec<2>>&,

@@ -42,10 +42,25 @@ Vec<D> pair_offset(const ParticleSet<D>& ps, std::size_t i, std::size_t j, const
 
 // C_i for every fluid particle (index - fluid_begin) from its neighbours of every kind within
 // the kernel's radius (the pairs of eq. 4, their offsets by pair_offset); near: pairs within at
-// least w.re.
+// least w.re. With plain_near_surface (numerics.near_surface_gradient = "plain"), C_i = I on a
+// free-surface particle and on a fluid particle with one within re: there the moment matrix lacks
+// the support above the surface and C_i up to doubles eq. 4 along the normal, which loosened the
+// layers under a 3D surface (docs/theory.md, "The corrected gradient next to the free surface").
 template <int D>
 void moment_matrix_correction(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, double n0,
-                              std::vector<Mat<D>>& correction, bool normal_wall_pairs = false);
+                              std::vector<Mat<D>>& correction, bool normal_wall_pairs = false,
+                              bool plain_near_surface = false);
+
+// Whether fluid particle i is on the free surface or has a free-surface fluid particle within
+// the kernel's radius (the particles plain_near_surface leaves uncorrected).
+template <int D>
+bool near_free_surface(const ParticleSet<D>& ps, const NeighborList& near, const Kernel& w, std::size_t i) {
+  if (ps.surface[i]) return true;
+  for (std::uint32_t j : near.of(i)) {
+    if (ps.kind[j] == Kind::Fluid && ps.surface[j] && w((ps.x[j] - ps.x[i]).norm()) > 0.0) return true;
+  }
+  return false;
+}
 
 // numerics.gradient_correction = "moment_matrix_pairs": instead of correcting each particle's sum,
 // each pair of eq. 5 (and so of eq. 4, its negative transpose) is weighted by

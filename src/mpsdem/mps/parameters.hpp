@@ -67,6 +67,9 @@ struct MpsParameters {
   // moment_matrix_pairs only: each fluid-solid pair acts along the solid particle's normal
   // (pair_offset in gradient_correction.hpp), so a wall pushes only across itself.
   bool normal_wall_pairs = false;
+  // With a gradient correction: eq. 4 uncorrected (C = I) on free-surface particles and their
+  // fluid neighbours (numerics.near_surface_gradient = "plain"; gradient_correction.hpp).
+  bool plain_gradient_near_surface = false;
   FluidArrangement arrangement = FluidArrangement::Square;
   // Fcc: the cubic grid's step along each axis, fitted to the water's extent by the case reader
   // (fit_fcc_fill in setup/read_case.cpp); zero: fcc_step(spacing) along all.

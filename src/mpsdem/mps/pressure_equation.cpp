@@ -216,7 +216,8 @@ void system_divergence(const ParticleSet<D>& ps, const NeighborList& near, const
                        const std::vector<Vec<D>>& u, PressureSystem<D>& sys, std::vector<double>& out) {
   if (params.pressure_operator == PressureOperator::Consistent &&
       params.gradient_correction == GradientCorrection::MomentMatrixPairs) {
-    moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.pair_correction, params.normal_wall_pairs);
+    moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.pair_correction, params.normal_wall_pairs,
+                             params.plain_gradient_near_surface);
     pair_weighted_divergence(ps, near, params.w_density, params.n0(), sys.pair_correction, u, out,
                              params.normal_wall_pairs);
     return;
@@ -261,7 +262,8 @@ void assemble_pressure_system(const ParticleSet<D>& ps, const NeighborList& near
     keep_apart_entries(ps, sys);
   }
   if (consistent && params.gradient_correction == GradientCorrection::MomentMatrix) {
-    moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.correction);
+    moment_matrix_correction(ps, near, params.w_density, params.n0(), sys.correction, false,
+                             params.plain_gradient_near_surface);
   } else {
     sys.correction.clear();
   }

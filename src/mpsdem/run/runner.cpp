@@ -339,6 +339,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
               {"expansion_weight", m.expansion_weight},
               {"gradient_correction", gradient_correction_name(m.gradient_correction)},
               {"wall_pairs", m.normal_wall_pairs ? "normal" : "offset"},
+              {"near_surface_gradient", m.plain_gradient_near_surface ? "plain" : "corrected"},
               {"initial_arrangement", arrangement_name(m.arrangement)},
               {"surface_pressure", m.surface_pressure_hydrostatic ? "hydrostatic" : "zero"}};
   j["solver"] = {{"name", m.pressure_solver}, {"tolerance", m.solver_tolerance},

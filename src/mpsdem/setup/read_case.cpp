@@ -162,6 +162,12 @@ void read_numerics(TomlReader& t, CaseSpec<D>& c) {
     t.fail("wall_pairs", fmt::format("\"normal\" needs gradient_correction = \"moment_matrix_pairs\" (its moment "
                                      "matrix restores the support the projected pairs leave out; got \"{}\")", correction));
   }
+  const std::string near_surface = t.choice("near_surface_gradient", {"plain", "corrected"}, "corrected");
+  m.plain_gradient_near_surface = near_surface == "plain";
+  if (m.plain_gradient_near_surface && m.gradient_correction == GradientCorrection::None) {
+    t.fail("near_surface_gradient", "\"plain\" leaves the gradient correction off next to the free surface; it needs "
+                                    "gradient_correction = \"moment_matrix\" or \"moment_matrix_pairs\"");
+  }
   const std::string arrangement = t.choice("initial_arrangement", {"square", "hexagonal", "fcc"}, "square");
   m.arrangement = arrangement == "hexagonal" ? FluidArrangement::Hexagonal
                   : arrangement == "fcc"     ? FluidArrangement::Fcc
