@@ -30,7 +30,9 @@ TEST(WallGuard, PutsACrossingParticleBackOnTheSurface) {
   const std::size_t f = ps.fluid_begin;
   NeighborSearch<2> search(2.1 * h, 0.0);
   search.update(ps.x, true);
-  EXPECT_EQ(keep_fluid_off_walls(ps, search.list(), h), 2u);
+  std::vector<std::size_t> by_solid;
+  EXPECT_EQ(keep_fluid_off_walls(ps, search.list(), h, &by_solid), 2u);
+  EXPECT_EQ(by_solid, (std::vector<std::size_t>{2}));  // both from the fixed walls
   EXPECT_NEAR(ps.x[f].y(), 0.0, 1e-15);
   EXPECT_DOUBLE_EQ(ps.x[f].x(), 0.031);
   EXPECT_DOUBLE_EQ(ps.v[f].x(), 0.5);    // the tangential part stays
@@ -40,6 +42,22 @@ TEST(WallGuard, PutsACrossingParticleBackOnTheSurface) {
   EXPECT_DOUBLE_EQ(ps.x[f + 2].y(), 0.1 * h);
   EXPECT_DOUBLE_EQ(ps.v[f + 2].y(), -0.3);
   EXPECT_DOUBLE_EQ(ps.x[f + 3].y(), -0.3 * h);
+}
+
+TEST(WallGuard, CountsByTheSolidTheParticleWasPutBackFrom) {
+  const double h = 0.01;
+  // A fixed floor on the left, the face of body 1 on the right; one particle behind each, and one
+  // more behind the body's face.
+  ParticleSet<2> ps;
+  for (int i = 0; i < 5; ++i) ps.add(Vec<2>((i + 0.5) * h, -0.5 * h), Kind::Wall, kNoBody, Vec<2>(0.0, 1.0));
+  for (int i = 5; i < 10; ++i) ps.add(Vec<2>((i + 0.5) * h, -0.5 * h), Kind::Wall, 1, Vec<2>(0.0, 1.0));
+  ps.fluid_begin = ps.size();
+  for (double x : {0.021, 0.061, 0.081}) ps.add(Vec<2>(x, -0.7 * h), Kind::Fluid);
+  NeighborSearch<2> search(2.1 * h, 0.0);
+  search.update(ps.x, true);
+  std::vector<std::size_t> by_solid;
+  EXPECT_EQ(keep_fluid_off_walls(ps, search.list(), h, &by_solid), 3u);
+  EXPECT_EQ(by_solid, (std::vector<std::size_t>{1, 0, 2}));  // [0] fixed walls, [1 + b] body b
 }
 
 TEST(WallGuard, LeavesParticlesBesideAConvexCornerAlone) {

@@ -34,6 +34,7 @@ Simulation<D>::Simulation(Scene<D> scene)
   domain_hi_[D - 1] += hi[D - 1] - lo[D - 1];
   loads_.assign(scene_.bodies.size(), BodyLoads<D>{});
   dem_stats_.assign(scene_.bodies.size(), DemStats{});
+  wall_corrections_by_solid_.assign(1 + scene_.bodies.size(), 0);
   for (const auto& b : scene_.bodies) motion_origin_.push_back(b.state.position);  // before any resume
 
   warn_about_gamma();
@@ -306,6 +307,10 @@ StepReport Simulation<D>::advance(double dt) {
   const bool dry = scene_.particles.fluid_begin == scene_.particles.size();
   if (!dry) r.fluid = fluid_.step(scene_.particles, search_, dt, timer_);
   wall_corrections_ += r.fluid.wall_corrections;
+  const auto& by_solid = r.fluid.wall_corrections_by_solid;
+  for (std::size_t s = 0; s < by_solid.size() && s < wall_corrections_by_solid_.size(); ++s) {
+    wall_corrections_by_solid_[s] += by_solid[s];
+  }
   damp_fluid_velocities(scene_.particles, settling_factor(scene_.spec.time, time_, dt));
   if (!scene_.bodies.empty()) {
     auto t = timer_.scope(Phase::Bodies);

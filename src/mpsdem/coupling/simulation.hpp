@@ -44,6 +44,8 @@ class Simulation {
   std::size_t removed_fluid() const { return removed_fluid_; }
   // Fluid particles the wall guard has put back onto a solid's surface, over the run (mps/wall_guard.hpp).
   std::size_t wall_corrections() const { return wall_corrections_; }
+  // The same by solid: [0] the fixed walls, [1 + b] body b.
+  const std::vector<std::uint64_t>& wall_corrections_by_solid() const { return wall_corrections_by_solid_; }
 
   double time() const { return time_; }
   std::size_t step_count() const { return step_; }
@@ -100,6 +102,7 @@ class Simulation {
   std::vector<std::string> warnings_;
   std::size_t removed_fluid_ = 0;
   std::size_t wall_corrections_ = 0;
+  std::vector<std::uint64_t> wall_corrections_by_solid_;
 };
 
 }  // namespace mpsdem

@@ -91,6 +91,7 @@ void Simulation<D>::write_state(BinaryWriter& w) const {
   w.put<std::uint8_t>(first_body_step_ ? 1 : 0);
   w.put<std::uint64_t>(removed_fluid_);
   w.put<std::uint64_t>(wall_corrections_);
+  w.put_vector(wall_corrections_by_solid_);
   // DEM histories, in key order (the map's own order is not reproducible).
   std::vector<std::uint64_t> keys;
   for (const auto& kv : scene_.dem.history()) keys.push_back(kv.first);
@@ -158,6 +159,8 @@ void Simulation<D>::read_state(BinaryReader& r) {
   first_body_step_ = r.get<std::uint8_t>() != 0;
   removed_fluid_ = r.get<std::uint64_t>();
   wall_corrections_ = r.get<std::uint64_t>();
+  r.get_vector(wall_corrections_by_solid_);
+  if (wall_corrections_by_solid_.size() != 1 + nb) r.fail("wall-guard counts for another number of bodies");
   std::vector<std::uint64_t> keys;
   std::vector<Vec<D>> springs;
   r.get_vector(keys);

@@ -165,7 +165,9 @@ FluidStepStats FluidSolver<D>::step(ParticleSet<D>& ps, NeighborSearch<D>& searc
       ps.v[i] = u_star_[i] + du;
       ps.x[i] += dt * du;
     }
-    if (params_.wall_guard) stats.wall_corrections = keep_fluid_off_walls(ps, near, params_.spacing);
+    if (params_.wall_guard) {
+      stats.wall_corrections = keep_fluid_off_walls(ps, near, params_.spacing, &stats.wall_corrections_by_solid);
+    }
     // The bodies' own step places their particles from the poses it integrates.
     std::copy(solid_x_.begin(), solid_x_.end(), ps.x.begin());
   }

@@ -19,6 +19,7 @@ struct FluidStepStats {
   std::size_t surface_particles = 0;
   std::size_t film_particles = 0;
   std::size_t wall_corrections = 0;  // fluid particles put back onto a wall surface (wall_guard)
+  std::vector<std::size_t> wall_corrections_by_solid;  // the same by solid: [0] fixed walls, [1 + b] body b
   bool neighbor_rebuild = false;
 };
 

@@ -1,11 +1,18 @@
 #include "mpsdem/mps/wall_guard.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mpsdem {
 
 template <int D>
-std::size_t keep_fluid_off_walls(ParticleSet<D>& ps, const NeighborList& near, double spacing) {
+std::size_t keep_fluid_off_walls(ParticleSet<D>& ps, const NeighborList& near, double spacing,
+                                 std::vector<std::size_t>* by_solid) {
+  if (by_solid) {
+    std::int32_t last_body = kNoBody;
+    for (std::size_t j = 0; j < ps.fluid_begin; ++j) last_body = std::max(last_body, ps.body[j]);
+    by_solid->assign(static_cast<std::size_t>(last_body + 2), 0);  // kNoBody = -1: [0] the fixed walls
+  }
   const double half = 0.5 * spacing;
   // Across the normal, a wall particle's cell reaches half a spacing per tangent axis.
   const double cell = half * std::sqrt(static_cast<double>(D - 1));
@@ -32,11 +39,15 @@ std::size_t keep_fluid_off_walls(ParticleSet<D>& ps, const NeighborList& near, d
     const double into = (ps.v[i] - ps.v[w]).dot(n);
     if (into < 0.0) ps.v[i] -= into * n;
     ++moved;
+    if (by_solid) {
+#pragma omp atomic
+      ++(*by_solid)[static_cast<std::size_t>(ps.body[w] + 1)];
+    }
   }
   return moved;
 }
 
-template std::size_t keep_fluid_off_walls<2>(ParticleSet<2>&, const NeighborList&, double);
-template std::size_t keep_fluid_off_walls<3>(ParticleSet<3>&, const NeighborList&, double);
+template std::size_t keep_fluid_off_walls<2>(ParticleSet<2>&, const NeighborList&, double, std::vector<std::size_t>*);
+template std::size_t keep_fluid_off_walls<3>(ParticleSet<3>&, const NeighborList&, double, std::vector<std::size_t>*);
 
 }  // namespace mpsdem

@@ -6,6 +6,8 @@
 // centre has passed a solid's layer of wall particles back onto the solid's drawn surface (half a
 // spacing in front of that layer) and removes the part of its velocity, relative to the wall,
 // that goes into the wall (a perfectly inelastic wall contact).
+#include <vector>
+
 #include "mpsdem/neighbors/neighbor_list.hpp"
 #include "mpsdem/particles/particle_set.hpp"
 
@@ -14,8 +16,11 @@ namespace mpsdem {
 // For each fluid particle: the nearest solid particle within l0 (a dummy stands for the wall
 // particle it mirrors) gives the surface, half a spacing out from the wall particle along its
 // normal; a centre behind the wall particle, within its cell across the normal, is moved onto
-// that surface. near: pairs within at least l0. Returns the number of particles moved.
+// that surface. near: pairs within at least l0. Returns the number of particles moved; by_solid,
+// when given, is set to those counts by the solid they were put back from: [0] the fixed walls,
+// [1 + b] body b (sized to the largest body index among the solid particles).
 template <int D>
-std::size_t keep_fluid_off_walls(ParticleSet<D>& ps, const NeighborList& near, double spacing);
+std::size_t keep_fluid_off_walls(ParticleSet<D>& ps, const NeighborList& near, double spacing,
+                                 std::vector<std::size_t>* by_solid = nullptr);
 
 }  // namespace mpsdem

@@ -26,6 +26,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// run.json's wall-guard counts by solid: the fixed walls, and each body by name.
+template <int D>
+nlohmann::json wall_corrections_by_solid(const Simulation<D>& sim, const CaseSpec<D>& spec) {
+  const auto& counts = sim.wall_corrections_by_solid();
+  nlohmann::json bodies = nlohmann::json::object();
+  for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
+    bodies[spec.bodies[b].name] = b + 1 < counts.size() ? counts[b + 1] : 0;
+  }
+  return {{"fixed_walls", counts.empty() ? 0 : counts[0]}, {"bodies", bodies}};
+}
+
 void prepare_run_dir(const fs::path& dir, bool overwrite) {
   if (fs::exists(dir)) {
     if (!fs::is_directory(dir)) throw InputError("--out", dir.string() + " exists and is not a folder");
@@ -326,6 +337,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
                     {"total", counts.total()}, {"fluid_at_end", sim.particles().fluid_count()},
                     {"fluid_removed", sim.removed_fluid()},
                     {"wall_corrections", sim.wall_corrections()},
+                    {"wall_corrections_by_solid", wall_corrections_by_solid(sim, spec)},
                     {"dummy_layers", layers}};
   j["steps"] = result.steps;
   j["simulated_time_s"] = result.time;
