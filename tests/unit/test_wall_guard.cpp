@@ -58,6 +58,15 @@ TEST(WallGuard, CountsByTheSolidTheParticleWasPutBackFrom) {
   std::vector<std::size_t> by_solid;
   EXPECT_EQ(keep_fluid_off_walls(ps, search.list(), h, &by_solid), 3u);
   EXPECT_EQ(by_solid, (std::vector<std::size_t>{1, 0, 2}));  // [0] fixed walls, [1 + b] body b
+  // Where, for the frames: each fluid particle once, and the wall particle each came back from.
+  const std::size_t f = ps.fluid_begin;
+  EXPECT_EQ(ps.put_back[f], 1u);
+  EXPECT_EQ(ps.put_back[f + 1], 1u);
+  EXPECT_EQ(ps.put_back[f + 2], 1u);
+  std::vector<std::uint32_t> walls(ps.put_back.begin(), ps.put_back.begin() + static_cast<long>(f));
+  EXPECT_EQ(walls, (std::vector<std::uint32_t>{0, 0, 1, 0, 0, 0, 1, 0, 1, 0}));
+  keep_fluid_off_walls(ps, search.list(), h);  // now on the surfaces: nothing more to count
+  EXPECT_EQ(ps.put_back[f], 1u);
 }
 
 TEST(WallGuard, LeavesParticlesBesideAConvexCornerAlone) {

@@ -72,6 +72,7 @@ void Simulation<D>::write_state(BinaryWriter& w) const {
   w.put_vector(ps.dem);
   w.put_vector(ps.film);
   w.put_vector(ps.id);
+  w.put_vector(ps.put_back);
   w.put<std::uint64_t>(scene_.bodies.size());
   for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
     const auto& s = scene_.bodies[b].state;
@@ -125,6 +126,7 @@ void Simulation<D>::read_state(BinaryReader& r) {
   ps.dem.resize(ps.x.size());
   ps.film.resize(ps.x.size());
   ps.id.resize(ps.x.size());
+  ps.put_back.resize(ps.x.size());
   read_same_size(r, ps.v, "velocity");
   read_same_size(r, ps.p, "pressure");
   read_same_size(r, ps.p_solved, "solved pressure");
@@ -137,6 +139,7 @@ void Simulation<D>::read_state(BinaryReader& r) {
   read_same_size(r, ps.dem, "dem");
   read_same_size(r, ps.film, "film");
   read_same_size(r, ps.id, "particle id");
+  read_same_size(r, ps.put_back, "wall guard counts");
   const auto nb = r.get<std::uint64_t>();
   if (nb != scene_.bodies.size()) r.fail(fmt::format("it has {} bodies, the case {}", nb, scene_.bodies.size()));
   for (std::size_t b = 0; b < nb; ++b) {

@@ -59,6 +59,7 @@ void write_vtp(const std::filesystem::path& path, const ParticleSet<D>& ps, doub
   all.add("dem", "UInt8", 1, ps.dem);
   all.add("normal", "Float32", 3, as_xyz<D>(ps.normal));
   all.add("id", "UInt32", 1, ps.id);  // particles are reordered during a run: the id follows one
+  all.add("put_back", "UInt32", 1, ps.put_back);
   const std::string point_arrays = all.xml;
   all.xml.clear();
   all.add("Points", "Float32", 3, as_xyz<D>(ps.x));

@@ -39,6 +39,9 @@ std::size_t keep_fluid_off_walls(ParticleSet<D>& ps, const NeighborList& near, d
     const double into = (ps.v[i] - ps.v[w]).dot(n);
     if (into < 0.0) ps.v[i] -= into * n;
     ++moved;
+    ++ps.put_back[i];
+#pragma omp atomic
+    ++ps.put_back[w];
     if (by_solid) {
 #pragma omp atomic
       ++(*by_solid)[static_cast<std::size_t>(ps.body[w] + 1)];

@@ -31,6 +31,7 @@ void ParticleSet<D>::permute(const std::vector<std::size_t>& order) {
   gather(dem, order);
   gather(film, order);
   gather(id, order);
+  gather(put_back, order);
   for (auto& m : mirror) {
     if (m >= 0) m = new_index[m];
   }

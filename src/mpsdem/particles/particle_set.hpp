@@ -36,6 +36,9 @@ struct ParticleSet {
                                        // pressure is prescribed (the wet contact film), not solved
   std::vector<std::uint32_t> id;       // the particle's index when the case was set up: it follows
                                        // the particle through reordering and removals (output)
+  std::vector<std::uint32_t> put_back; // the wall guard's corrections so far (output): on a fluid
+                                       // particle, the times it was put back out of a wall; on a
+                                       // wall particle, the fluid particles put back from it
   std::size_t fluid_begin = 0;         // first fluid index (see layout contract above)
 
   std::size_t size() const { return x.size(); }
@@ -57,6 +60,7 @@ struct ParticleSet {
     dem.push_back(0);
     film.push_back(0);
     id.push_back(static_cast<std::uint32_t>(id.size()));
+    put_back.push_back(0);
   }
 
   // Keeps the particles for which keep[i] is true, in order; returns the old index of each kept one.

@@ -13,7 +13,7 @@ namespace mpsdem {
 
 namespace {
 constexpr char kMagic[8] = {'M', 'P', 'S', 'D', 'E', 'M', 'C', 'K'};
-constexpr std::uint32_t kFormat = 4;  // 2: particle ids (the fluid is sorted by cell), unclamped pressures; 3: wall guard count; 4: the same by solid
+constexpr std::uint32_t kFormat = 5;  // 2: particle ids (the fluid is sorted by cell), unclamped pressures; 3: wall guard count; 4: the same by solid; 5: and by particle
 }  // namespace
 
 template <int D>
