@@ -152,6 +152,11 @@ int run_dim(const toml::table& root, const std::string& command, const RunOption
   }
   fmt::print("done: {} steps to t = {:.6g} s in {:.1f} s of wall time; results in {}\n", r.steps, r.time,
              r.wall_seconds, opt.out_dir.string());
+  if (r.wall_corrections > 0) {
+    fmt::print("wall guard: {} fluid particles put back out of walls (by solid: run.json "
+               "particles.wall_corrections_by_solid; where: put_back in the frames)\n",
+               r.wall_corrections);
+  }
   return 0;
 }
 

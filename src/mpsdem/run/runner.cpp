@@ -325,6 +325,7 @@ RunResult run_case(Scene<D> scene, const RunOptions& opt) {
   result.steps = sim.step_count();
   result.time = sim.time();
   result.wall_seconds = prior_wall + wall();
+  result.wall_corrections = sim.wall_corrections();
 
   nlohmann::json j;
   j["program"] = {{"name", "mpsdem"}, {"version", kVersion}, {"git", kGitDescribe}};

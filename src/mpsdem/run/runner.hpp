@@ -26,6 +26,7 @@ struct RunResult {
   std::size_t steps = 0;
   double time = 0.0;
   double wall_seconds = 0.0;
+  std::size_t wall_corrections = 0;  // fluid particles the wall guard put back, over the whole run
 };
 
 // Creates out_dir (refusing a non-empty one unless overwrite) and runs the case to its end time,
