@@ -18,7 +18,8 @@ namespace mpsdem {
 // normal; a centre behind the wall particle, within its cell across the normal, is moved onto
 // that surface. near: pairs within at least l0. Returns the number of particles moved; by_solid,
 // when given, is set to those counts by the solid they were put back from: [0] the fixed walls,
-// [1 + b] body b (sized to the largest body index among the solid particles).
+// [1 + b] body b (sized to the largest body index among the solid particles). Each move also adds
+// one to ps.put_back of the fluid particle and of the wall particle it came back from.
 template <int D>
 std::size_t keep_fluid_off_walls(ParticleSet<D>& ps, const NeighborList& near, double spacing,
                                  std::vector<std::size_t>* by_solid = nullptr);
